@@ -1,0 +1,79 @@
+//! # ressac-vof: a two-fluid VOF reference solver in 2D
+//!
+//! The reference against which Ressac's SPH results are judged, after section III of Doring,
+//! Andrillon, Alessandrini & Ferrant (2003): water and air share one incompressible
+//! velocity field, the interface is the c = 0.5 level of the water volume fraction c, and c is
+//! transported with Ubbink's CICSAM scheme. It depends on no other Ressac crate.
+//!
+//! ## Equations (SI units, x right, y up, origin at the tank's bottom-left inner corner)
+//!
+//! ```text
+//! ∇·u = 0
+//! ∂u/∂t + (u·∇)u = −∇p/ρ + ∇·(μ(∇u + ∇uᵀ))/ρ + g + a_frame
+//! ∂c/∂t + ∇·(c u) = 0,     ρ = c ρ_w + (1 − c) ρ_a,   μ = c μ_w + (1 − c) μ_a
+//! ```
+//!
+//! No surface tension. The forced tank of case 1 is solved in the tank frame: with the tank
+//! displacement X(t), `a_frame = −X''(t) e_x` and the fluid velocity is relative to the
+//! tank. The tank starts (and, at `t_stop`, stops) with a jump of its velocity X'; in the
+//! tank frame that is an impulse: the relative velocity jumps by `−ΔX'` everywhere and an
+//! impulsive projection (a pressure impulse) restores incompressibility and the wall
+//! conditions.
+//!
+//! ## One time step (fractional step / projection, Chorin 1968)
+//!
+//! 1. `Δt` from the cell Courant number `Δt (max|u|/dx + max|v|/dy) ≤ courant` (0.1 as in
+//!    the paper), a body-force bound `½ |f| Δt² ≤ courant · min(dx, dy)`, the explicit
+//!    viscous bound `Δt ≤ min(dx, dy)²/(4 ν_max)`, `dt_max`, and the next output instant.
+//! 2. Transport c with the current, divergence-free face velocities ([`advect`]).
+//! 3. Update ρ and μ from the new c; face densities are the mean of the two cells.
+//! 4. Predict `u*` from advection, viscosity, gravity and the frame force ([`momentum`]).
+//! 5. Solve the variable-density Poisson equation for p and project ([`pressure`]).
+//!
+//! The time integration is first order (explicit Euler in the predictor); the space
+//! discretisation is second order for smooth fields (MUSCL advection, centred viscous and
+//! pressure terms) and compressive at the interface (CICSAM).
+//!
+//! ## Modules
+//! * [`scene`]: the scene file and its validation;
+//! * [`grid`]: the MAC grid and solid cells;
+//! * [`advect`]: CICSAM / upwind volume fraction transport;
+//! * [`momentum`]: the predictor;
+//! * [`pressure`]: the Poisson equation and the MIC(0)-preconditioned CG;
+//! * [`gauges`]: every measurement, defined exactly;
+//! * [`output`]: the run-folder files.
+//!
+//! ## Run folder
+//! [`run`] writes `gauges.csv` (one row per `gauge_interval`), `surface_<t>.csv` at the
+//! profile times (t with two decimals), `summary.json`, and, when `vtk_interval > 0`,
+//! `vof_<n>.vti` files listed by `vof.pvd`. For the obstacle case it also writes
+//! `air_pocket.csv` (`t,regions,area,mean_pressure,largest_area,largest_mean_pressure,open_air_pressure`).
+
+pub mod advect;
+pub mod gauges;
+pub mod grid;
+pub mod momentum;
+pub mod output;
+pub mod pressure;
+pub mod scene;
+mod sim;
+
+pub use scene::{AdvectionScheme, Case, Fluids, Motion, MotionKind, Rect, Tank, Top, VofScene, WallCondition};
+pub use sim::{run, Simulation, StepStats, VofSummary};
+
+/// Everything that can go wrong in a VOF run.
+#[derive(Debug, thiserror::Error)]
+pub enum VofError {
+    /// A scene value is out of range; the message names the field and the value.
+    #[error("invalid VOF scene: {0}")]
+    Invalid(String),
+    /// The pressure solver did not reach its tolerance.
+    #[error("pressure solver did not converge at step {step}, t = {t:.6} s: relative residual {residual:.3e} after {iterations} iterations (tolerance {tolerance:.1e})")]
+    PressureSolver { step: usize, t: f64, iterations: usize, residual: f64, tolerance: f64 },
+    /// The solution became non-finite or unphysical.
+    #[error("VOF run diverged at step {step}, t = {t:.6} s: {what}")]
+    Diverged { step: usize, t: f64, what: String },
+    /// A file could not be written.
+    #[error("VOF output error: {0}")]
+    Io(String),
+}

@@ -1,0 +1,414 @@
+//! The scene: what a VOF run computes, read from TOML (or any serde format).
+//!
+//! A scene is flat for the knobs one changes from the command line (`nx`, `ny`, `end_time`,
+//! `courant`, `tolerance`, `vtk_interval`, ...) and uses tables for geometry:
+//!
+//! ```toml
+//! method = "vof"
+//! case = "dam_break"          # "dam_break" | "sloshing" | "obstacle"
+//! nx = 64
+//! ny = 64
+//! end_time = 2.0
+//!
+//! [tank]
+//! width = 0.584
+//! height = 0.584
+//! top = "closed"              # "closed" (a roof) | "open" (pressure outlet, p = 0)
+//! walls = "free_slip"         # "free_slip" | "no_slip"
+//!
+//! [[water]]                   # rectangles of water, in tank coordinates (origin: bottom-left)
+//! x_min = 0.0
+//! x_max = 0.146
+//! y_min = 0.0
+//! y_max = 0.292
+//!
+//! [[obstacle]]                # rectangles of solid; a cell is solid when its centre is inside
+//! x_min = 0.292
+//! x_max = 0.316
+//! y_min = 0.0
+//! y_max = 0.048
+//!
+//! [motion]                    # optional: the forced tank of case 1, solved in the tank frame
+//! kind = "sloshing"
+//! amplitude = 7.5e-3
+//! f1 = 1.598
+//! f2 = 1.307
+//! t_stop = 3.43
+//! ```
+//!
+//! Every table has `deny_unknown_fields`, so a misspelt key is an error, not a silent default.
+//! [`VofScene::validate`] checks the values and names the offending field in its message.
+
+use serde::{Deserialize, Serialize};
+
+use crate::VofError;
+
+/// Which of the three reference cases the scene is; it selects the gauge columns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Case {
+    /// Case 1: forced sloshing; gauges `t,y_left,y_right,roof_contact,mass,kinetic_energy`.
+    Sloshing,
+    /// Case 2: dam break; gauges `t,x_front,h_left,h_right,x_return,mass,kinetic_energy`.
+    DamBreak,
+    /// Case 3: dam break with an obstacle; same gauges as case 2 plus the trapped air pocket.
+    Obstacle,
+}
+
+impl Case {
+    /// The name used in scene files and in `summary.json`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Case::Sloshing => "sloshing",
+            Case::DamBreak => "dam_break",
+            Case::Obstacle => "obstacle",
+        }
+    }
+}
+
+/// The tank top: a roof (all walls closed) or a pressure outlet at p = 0.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Top {
+    Closed,
+    Open,
+}
+
+/// Tangential boundary condition on the tank walls (obstacle faces are always no-slip).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WallCondition {
+    FreeSlip,
+    NoSlip,
+}
+
+/// Volume fraction face-value scheme (see [`crate::advect`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AdvectionScheme {
+    /// CICSAM (Ubbink 1997): Hyper-C and ULTIMATE-QUICKEST blended by the interface angle.
+    Cicsam,
+    /// First-order donor-cell upwind (diffusive; for comparison only).
+    Upwind,
+}
+
+/// The tank geometry and wall conditions.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tank {
+    /// Inner width (m).
+    pub width: f64,
+    /// Inner height (m).
+    pub height: f64,
+    /// Closed (roof) or open (p = 0 outlet) top.
+    #[serde(default = "default_top")]
+    pub top: Top,
+    /// Tangential condition on the tank walls.
+    #[serde(default = "default_walls")]
+    pub walls: WallCondition,
+}
+
+/// An axis-aligned rectangle in tank coordinates (m).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Rect {
+    pub x_min: f64,
+    pub x_max: f64,
+    pub y_min: f64,
+    pub y_max: f64,
+}
+
+/// The forced horizontal motion of case 1, X(t) = A (sin 2π f1 t − sin 2π f2 t) for
+/// 0 ≤ t ≤ t_stop and X = 0 after.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Motion {
+    /// Only `"sloshing"` exists.
+    pub kind: MotionKind,
+    /// A (m).
+    pub amplitude: f64,
+    /// f1 (Hz).
+    pub f1: f64,
+    /// f2 (Hz).
+    pub f2: f64,
+    /// End of the motion (s).
+    pub t_stop: f64,
+}
+
+/// The kind of tank motion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MotionKind {
+    Sloshing,
+}
+
+/// Physical properties of the two fluids and gravity (SI).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Fluids {
+    /// Water density (kg/m³).
+    #[serde(default = "d_rho_w")]
+    pub water_density: f64,
+    /// Water kinematic viscosity (m²/s).
+    #[serde(default = "d_nu_w")]
+    pub water_kinematic_viscosity: f64,
+    /// Air density (kg/m³).
+    #[serde(default = "d_rho_a")]
+    pub air_density: f64,
+    /// Air dynamic viscosity (Pa s).
+    #[serde(default = "d_mu_a")]
+    pub air_dynamic_viscosity: f64,
+    /// Gravity magnitude (m/s², pointing to −y).
+    #[serde(default = "d_g")]
+    pub gravity: f64,
+}
+
+impl Default for Fluids {
+    fn default() -> Self {
+        Fluids {
+            water_density: d_rho_w(),
+            water_kinematic_viscosity: d_nu_w(),
+            air_density: d_rho_a(),
+            air_dynamic_viscosity: d_mu_a(),
+            gravity: d_g(),
+        }
+    }
+}
+
+/// A VOF scene. See the module documentation for the file format.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VofScene {
+    /// Must be `"vof"`.
+    pub method: String,
+    /// Which reference case (selects the gauges).
+    pub case: Case,
+    /// Cells across the tank width (signed so that a negative value gets a clear message).
+    pub nx: i64,
+    /// Cells across the tank height.
+    pub ny: i64,
+    /// Simulated time (s).
+    pub end_time: f64,
+    /// Largest cell Courant number Σ|u_f| dt / h over a cell's faces (paper: 0.1).
+    #[serde(default = "d_courant")]
+    pub courant: f64,
+    /// Largest time step (s).
+    #[serde(default = "d_dt_max")]
+    pub dt_max: f64,
+    /// Relative residual ‖b − A p‖₂ / ‖b‖₂ at which the pressure solver stops.
+    #[serde(default = "d_tol")]
+    pub tolerance: f64,
+    /// Iteration cap of the pressure solver; reaching it is an error.
+    #[serde(default = "d_max_iter")]
+    pub max_iterations: usize,
+    /// Volume fraction scheme.
+    #[serde(default = "d_scheme")]
+    pub advection: AdvectionScheme,
+    /// CICSAM's k_γ in γ_f = min(k_γ (cos 2θ_f + 1)/2, 1).
+    #[serde(default = "d_kgamma")]
+    pub k_gamma: f64,
+    /// Interval between gauge rows (s).
+    #[serde(default = "d_gauge")]
+    pub gauge_interval: f64,
+    /// Times at which `surface_<t>.csv` is written (s). Default: the case's profile times.
+    #[serde(default)]
+    pub profile_times: Option<Vec<f64>>,
+    /// Interval between VTK grid files (s); 0 writes none.
+    #[serde(default)]
+    pub vtk_interval: f64,
+    /// Cases 2 and 3: the column water depth (m) above which a column belongs to the
+    /// returning wave (see [`crate::gauges`]). Default: a/2 = 0.073 m.
+    #[serde(default = "d_return_depth")]
+    pub return_depth: f64,
+    /// The tank.
+    pub tank: Tank,
+    /// Water rectangles (the rest of the tank is air).
+    #[serde(default)]
+    pub water: Vec<Rect>,
+    /// Solid rectangles.
+    #[serde(default)]
+    pub obstacle: Vec<Rect>,
+    /// Optional tank motion (tank frame).
+    #[serde(default)]
+    pub motion: Option<Motion>,
+    /// Fluid properties.
+    #[serde(default)]
+    pub fluids: Fluids,
+}
+
+fn default_top() -> Top {
+    Top::Closed
+}
+fn default_walls() -> WallCondition {
+    WallCondition::FreeSlip
+}
+fn d_rho_w() -> f64 {
+    1000.0
+}
+fn d_nu_w() -> f64 {
+    1.0e-6
+}
+fn d_rho_a() -> f64 {
+    1.2
+}
+fn d_mu_a() -> f64 {
+    1.8e-5
+}
+fn d_g() -> f64 {
+    9.81
+}
+fn d_courant() -> f64 {
+    0.1
+}
+fn d_dt_max() -> f64 {
+    1.0e-3
+}
+fn d_tol() -> f64 {
+    1.0e-8
+}
+fn d_max_iter() -> usize {
+    5000
+}
+fn d_scheme() -> AdvectionScheme {
+    AdvectionScheme::Cicsam
+}
+fn d_kgamma() -> f64 {
+    1.0
+}
+fn d_gauge() -> f64 {
+    0.01
+}
+fn d_return_depth() -> f64 {
+    0.073
+}
+
+fn invalid(field: &str, value: impl std::fmt::Display, why: &str) -> VofError {
+    VofError::Invalid(format!("{field} = {value}: {why}"))
+}
+
+fn check_pos(field: &str, v: f64) -> Result<(), VofError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, v, "must be a finite positive number"))
+    }
+}
+
+impl VofScene {
+    /// The profile times of the scene, or the case's defaults (CASES.md) when none are given.
+    pub fn profile_times_or_default(&self) -> Vec<f64> {
+        match &self.profile_times {
+            Some(p) => p.clone(),
+            None => match self.case {
+                Case::Sloshing => vec![0.45, 0.60, 0.75, 0.96, 1.23, 1.65, 1.83, 2.00, 2.31],
+                Case::DamBreak => vec![0.2, 0.4, 0.6, 0.8],
+                Case::Obstacle => vec![0.20, 0.35],
+            },
+        }
+    }
+
+    /// Checks every value; the error names the field and the value.
+    pub fn validate(&self) -> Result<(), VofError> {
+        if self.method != "vof" {
+            return Err(invalid("method", &self.method, "a VOF scene needs method = \"vof\""));
+        }
+        for (name, n) in [("nx", self.nx), ("ny", self.ny)] {
+            if !(4..=8192).contains(&n) {
+                return Err(invalid(name, n, "the number of cells must be between 4 and 8192"));
+            }
+        }
+        check_pos("tank.width", self.tank.width)?;
+        check_pos("tank.height", self.tank.height)?;
+        check_pos("end_time", self.end_time)?;
+        check_pos("courant", self.courant)?;
+        if self.courant > 0.5 {
+            return Err(invalid("courant", self.courant, "must be at most 0.5"));
+        }
+        check_pos("dt_max", self.dt_max)?;
+        check_pos("tolerance", self.tolerance)?;
+        if self.tolerance >= 1.0 {
+            return Err(invalid("tolerance", self.tolerance, "must be below 1"));
+        }
+        if self.max_iterations == 0 {
+            return Err(invalid("max_iterations", 0, "must be at least 1"));
+        }
+        if !(self.k_gamma.is_finite() && self.k_gamma >= 0.0) {
+            return Err(invalid("k_gamma", self.k_gamma, "must be finite and >= 0"));
+        }
+        check_pos("gauge_interval", self.gauge_interval)?;
+        check_pos("return_depth", self.return_depth)?;
+        if !(self.vtk_interval.is_finite() && self.vtk_interval >= 0.0) {
+            return Err(invalid("vtk_interval", self.vtk_interval, "must be >= 0 (0 = no VTK)"));
+        }
+        for (k, &t) in self.profile_times_or_default().iter().enumerate() {
+            if !(t.is_finite() && t >= 0.0 && t <= self.end_time) {
+                return Err(invalid(
+                    &format!("profile_times[{k}]"),
+                    t,
+                    &format!("must lie in [0, end_time = {}]", self.end_time),
+                ));
+            }
+        }
+        let f = &self.fluids;
+        check_pos("fluids.water_density", f.water_density)?;
+        check_pos("fluids.water_kinematic_viscosity", f.water_kinematic_viscosity)?;
+        check_pos("fluids.air_density", f.air_density)?;
+        check_pos("fluids.air_dynamic_viscosity", f.air_dynamic_viscosity)?;
+        if !(f.gravity.is_finite() && f.gravity >= 0.0) {
+            return Err(invalid("fluids.gravity", f.gravity, "must be finite and >= 0"));
+        }
+        if self.water.is_empty() {
+            return Err(VofError::Invalid("water: the scene needs at least one water block".into()));
+        }
+        let (w, h) = (self.tank.width, self.tank.height);
+        let tol = 1e-9 * w.max(h);
+        for (list, name) in [(&self.water, "water"), (&self.obstacle, "obstacle")] {
+            for (k, r) in list.iter().enumerate() {
+                let field = format!("{name}[{k}]");
+                for (c, v) in [("x_min", r.x_min), ("x_max", r.x_max), ("y_min", r.y_min), ("y_max", r.y_max)] {
+                    if !v.is_finite() {
+                        return Err(invalid(&format!("{field}.{c}"), v, "must be finite"));
+                    }
+                }
+                if r.x_max <= r.x_min || r.y_max <= r.y_min {
+                    return Err(VofError::Invalid(format!(
+                        "{field}: empty rectangle x {}..{}, y {}..{} (need min < max)",
+                        r.x_min, r.x_max, r.y_min, r.y_max
+                    )));
+                }
+                if r.x_min < -tol || r.y_min < -tol || r.x_max > w + tol || r.y_max > h + tol {
+                    return Err(VofError::Invalid(format!(
+                        "{field}: rectangle x {}..{}, y {}..{} lies outside the tank 0..{w} x 0..{h}",
+                        r.x_min, r.x_max, r.y_min, r.y_max
+                    )));
+                }
+            }
+        }
+        if let Some(m) = &self.motion {
+            for (c, v) in [("motion.amplitude", m.amplitude), ("motion.f1", m.f1), ("motion.f2", m.f2), ("motion.t_stop", m.t_stop)] {
+                if !(v.is_finite() && v >= 0.0) {
+                    return Err(invalid(c, v, "must be finite and >= 0"));
+                }
+            }
+        }
+        // The grid must leave some fluid cells and resolve every obstacle.
+        let (nx, ny) = (self.nx as usize, self.ny as usize);
+        let (dx, dy) = (w / nx as f64, h / ny as f64);
+        for (k, r) in self.obstacle.iter().enumerate() {
+            let ci = ((r.x_max / dx - 0.5).floor() - (r.x_min / dx - 0.5).ceil() + 1.0).max(0.0);
+            let cj = ((r.y_max / dy - 0.5).floor() - (r.y_min / dy - 0.5).ceil() + 1.0).max(0.0);
+            if ci * cj < 1.0 {
+                return Err(VofError::Invalid(format!(
+                    "obstacle[{k}]: covers no cell centre on the {nx}x{ny} grid (dx = {dx:.4e} m); refine the grid"
+                )));
+            }
+        }
+        if (dx / dy).max(dy / dx) > 4.0 {
+            return Err(VofError::Invalid(format!(
+                "nx, ny = {nx}, {ny}: cell aspect ratio dx/dy = {:.3} is beyond 1/4..4",
+                dx / dy
+            )));
+        }
+        Ok(())
+    }
+}
