@@ -32,10 +32,13 @@ fn main() {
         let mut cur = &mut value;
         let parts: Vec<&str> = key.split('.').collect();
         for p in &parts[..parts.len() - 1] {
-            cur = cur.as_table_mut().and_then(|t| t.get_mut(*p)).unwrap_or_else(|| {
-                eprintln!("override {kv}: no table {p}");
-                std::process::exit(2)
-            });
+            cur = cur
+                .as_table_mut()
+                .and_then(|t| t.get_mut(*p))
+                .unwrap_or_else(|| {
+                    eprintln!("override {kv}: no table {p}");
+                    std::process::exit(2)
+                });
         }
         if let Some(t) = cur.as_table_mut() {
             t.insert(parts[parts.len() - 1].to_string(), parsed);

@@ -124,7 +124,13 @@ impl AdvectWork {
     pub fn new(grid: &Grid) -> Self {
         let n = grid.cells();
         let nf = grid.nu().max(grid.nv());
-        AdvectWork { cc: vec![0.0; n], gx: vec![0.0; n], gy: vec![0.0; n], flux: vec![0.0; nf], co: vec![0.0; nf] }
+        AdvectWork {
+            cc: vec![0.0; n],
+            gx: vec![0.0; n],
+            gy: vec![0.0; n],
+            flux: vec![0.0; nf],
+            co: vec![0.0; nf],
+        }
     }
 }
 
@@ -134,7 +140,10 @@ fn gradient(grid: &Grid, c: &[f64], gx: &mut [f64], gy: &mut [f64]) {
     for j in 0..ny {
         for i in 0..nx {
             let k = grid.c(i as usize, j as usize);
-            let val = |ii: isize, jj: isize| grid.fluid(ii, jj).then(|| c[grid.c(ii as usize, jj as usize)]);
+            let val = |ii: isize, jj: isize| {
+                grid.fluid(ii, jj)
+                    .then(|| c[grid.c(ii as usize, jj as usize)])
+            };
             let d = |a: Option<f64>, b: Option<f64>, h: f64| match (a, b) {
                 (Some(a), Some(b)) => (b - a) / (2.0 * h),
                 (None, Some(b)) => (b - c[k]) / h,
@@ -202,7 +211,14 @@ pub fn advect(
     stats
 }
 
-fn sweep_x(grid: &Grid, c: &mut [f64], u: &[f64], dt: f64, scheme: &dyn FaceScheme, w: &mut AdvectWork) {
+fn sweep_x(
+    grid: &Grid,
+    c: &mut [f64],
+    u: &[f64],
+    dt: f64,
+    scheme: &dyn FaceScheme,
+    w: &mut AdvectWork,
+) {
     let (nx, ny) = (grid.nx, grid.ny);
     let r = dt / grid.dx;
     for j in 0..ny {
@@ -220,7 +236,11 @@ fn sweep_x(grid: &Grid, c: &mut [f64], u: &[f64], dt: f64, scheme: &dyn FaceSche
                 (i, i - 1, i as isize + 1)
             };
             let (kd, ka) = (grid.c(d, j), grid.c(a, j));
-            let cu = if grid.fluid(up, j as isize) { c[grid.c(up as usize, j)] } else { c[kd] };
+            let cu = if grid.fluid(up, j as isize) {
+                c[grid.c(up as usize, j)]
+            } else {
+                c[kd]
+            };
             let co_d = (u[grid.u(d + 1, j)].max(0.0) - u[grid.u(d, j)].min(0.0)) * r;
             let gxf = 0.5 * (w.gx[kd] + w.gx[ka]);
             let gyf = 0.5 * (w.gy[kd] + w.gy[ka]);
@@ -241,7 +261,14 @@ fn sweep_x(grid: &Grid, c: &mut [f64], u: &[f64], dt: f64, scheme: &dyn FaceSche
     }
 }
 
-fn sweep_y(grid: &Grid, c: &mut [f64], v: &[f64], dt: f64, scheme: &dyn FaceScheme, w: &mut AdvectWork) {
+fn sweep_y(
+    grid: &Grid,
+    c: &mut [f64],
+    v: &[f64],
+    dt: f64,
+    scheme: &dyn FaceScheme,
+    w: &mut AdvectWork,
+) {
     let (nx, ny) = (grid.nx, grid.ny);
     let r = dt / grid.dy;
     for j in 0..=ny {
@@ -266,8 +293,16 @@ fn sweep_y(grid: &Grid, c: &mut [f64], v: &[f64], dt: f64, scheme: &dyn FaceSche
                 (j, j - 1, j as isize + 1)
             };
             let (kd, ka) = (grid.c(i, d), grid.c(i, a));
-            let cu = if grid.fluid(i as isize, up) { c[grid.c(i, up as usize)] } else { c[kd] };
-            let vtop = if d + 1 == ny && !grid.v_open(i, ny) { 0.0 } else { v[grid.v(i, d + 1)] };
+            let cu = if grid.fluid(i as isize, up) {
+                c[grid.c(i, up as usize)]
+            } else {
+                c[kd]
+            };
+            let vtop = if d + 1 == ny && !grid.v_open(i, ny) {
+                0.0
+            } else {
+                v[grid.v(i, d + 1)]
+            };
             let co_d = (vtop.max(0.0) - v[grid.v(i, d)].min(0.0)) * r;
             let gxf = 0.5 * (w.gx[kd] + w.gx[ka]);
             let gyf = 0.5 * (w.gy[kd] + w.gy[ka]);

@@ -54,7 +54,10 @@ pub fn column_height(g: &Grid, c: &[f64], i: usize) -> Option<f64> {
 /// The floor front: `Err(())` when the water touches the right wall, `Ok(None)` when there is
 /// no water on the floor.
 pub fn floor_front(g: &Grid, c: &[f64]) -> Result<Option<f64>, ()> {
-    let Some(i) = (0..g.nx).rev().find(|&i| g.fluid(i as isize, 0) && c[g.c(i, 0)] >= 0.5) else {
+    let Some(i) = (0..g.nx)
+        .rev()
+        .find(|&i| g.fluid(i as isize, 0) && c[g.c(i, 0)] >= 0.5)
+    else {
         return Ok(None);
     };
     if i + 1 == g.nx {
@@ -70,7 +73,11 @@ pub fn floor_front(g: &Grid, c: &[f64]) -> Result<Option<f64>, ()> {
 /// The returning wave front, see the module docs.
 pub fn return_front(g: &Grid, c: &[f64], depth: f64) -> Option<f64> {
     let d = |i: usize| -> f64 {
-        (0..g.ny).filter(|&j| g.fluid(i as isize, j as isize)).map(|j| c[g.c(i, j)]).sum::<f64>() * g.dy
+        (0..g.ny)
+            .filter(|&j| g.fluid(i as isize, j as isize))
+            .map(|j| c[g.c(i, j)])
+            .sum::<f64>()
+            * g.dy
     };
     let mut right = d(g.nx - 1);
     if right < depth {
@@ -186,7 +193,10 @@ pub fn air_pockets(g: &Grid, c: &[f64], p: &[f64], t: f64, label: &mut Vec<u32>)
             open_pa += pa;
         }
     }
-    let mut out = AirPocket { t, ..Default::default() };
+    let mut out = AirPocket {
+        t,
+        ..Default::default()
+    };
     let mut next = 2;
     let mut total_pa = 0.0;
     for k in 0..n {
@@ -202,7 +212,15 @@ pub fn air_pockets(g: &Grid, c: &[f64], p: &[f64], t: f64, label: &mut Vec<u32>)
             }
         }
     }
-    out.mean_pressure = if out.area > 0.0 { total_pa / out.area } else { 0.0 };
-    out.open_air_pressure = if open_area > 0.0 { open_pa / open_area } else { 0.0 };
+    out.mean_pressure = if out.area > 0.0 {
+        total_pa / out.area
+    } else {
+        0.0
+    };
+    out.open_air_pressure = if open_area > 0.0 {
+        open_pa / open_area
+    } else {
+        0.0
+    };
     out
 }

@@ -81,7 +81,10 @@ impl Grid {
     /// Whether u-face `(i, j)` is open (both neighbours fluid).
     #[inline]
     pub fn u_open(&self, i: usize, j: usize) -> bool {
-        i > 0 && i < self.nx && self.fluid(i as isize - 1, j as isize) && self.fluid(i as isize, j as isize)
+        i > 0
+            && i < self.nx
+            && self.fluid(i as isize - 1, j as isize)
+            && self.fluid(i as isize, j as isize)
     }
     /// Whether v-face `(i, j)` is open (both neighbours fluid, or the outlet above a fluid cell).
     #[inline]
@@ -116,7 +119,8 @@ impl Grid {
     /// The divergence of the face velocity field in cell `(i, j)` (1/s).
     #[inline]
     pub fn divergence(&self, u: &[f64], v: &[f64], i: usize, j: usize) -> f64 {
-        (u[self.u(i + 1, j)] - u[self.u(i, j)]) / self.dx + (v[self.v(i, j + 1)] - v[self.v(i, j)]) / self.dy
+        (u[self.u(i + 1, j)] - u[self.u(i, j)]) / self.dx
+            + (v[self.v(i, j + 1)] - v[self.v(i, j)]) / self.dy
     }
     /// Velocity interpolated to the centre of cell `(i, j)`.
     #[inline]

@@ -58,7 +58,9 @@ pub mod pressure;
 pub mod scene;
 mod sim;
 
-pub use scene::{AdvectionScheme, Case, Fluids, Motion, MotionKind, Rect, Tank, Top, VofScene, WallCondition};
+pub use scene::{
+    AdvectionScheme, Case, Fluids, Motion, MotionKind, Rect, Tank, Top, VofScene, WallCondition,
+};
 pub use sim::{run, Simulation, StepStats, VofSummary};
 
 /// Everything that can go wrong in a VOF run.
@@ -69,7 +71,13 @@ pub enum VofError {
     Invalid(String),
     /// The pressure solver did not reach its tolerance.
     #[error("pressure solver did not converge at step {step}, t = {t:.6} s: relative residual {residual:.3e} after {iterations} iterations (tolerance {tolerance:.1e})")]
-    PressureSolver { step: usize, t: f64, iterations: usize, residual: f64, tolerance: f64 },
+    PressureSolver {
+        step: usize,
+        t: f64,
+        iterations: usize,
+        residual: f64,
+        tolerance: f64,
+    },
     /// The solution became non-finite or unphysical.
     #[error("VOF run diverged at step {step}, t = {t:.6} s: {what}")]
     Diverged { step: usize, t: f64, what: String },

@@ -32,7 +32,10 @@ pub(crate) struct Csv {
 impl Csv {
     pub fn create(path: &Path, header: &str) -> Result<Self, VofError> {
         let f = File::create(path).map_err(|e| io_err(path, e))?;
-        let mut csv = Csv { w: BufWriter::new(f), path: path.to_path_buf() };
+        let mut csv = Csv {
+            w: BufWriter::new(f),
+            path: path.to_path_buf(),
+        };
         csv.line(header)?;
         Ok(csv)
     }
@@ -60,16 +63,25 @@ pub(crate) fn write_vti(
 ) -> Result<(), VofError> {
     let mut s = String::with_capacity(g.cells() * 64);
     let _ = writeln!(s, "<?xml version=\"1.0\"?>");
-    let _ = writeln!(s, "<VTKFile type=\"ImageData\" version=\"0.1\" byte_order=\"LittleEndian\">");
+    let _ = writeln!(
+        s,
+        "<VTKFile type=\"ImageData\" version=\"0.1\" byte_order=\"LittleEndian\">"
+    );
     let _ = writeln!(
         s,
         "<ImageData WholeExtent=\"0 {} 0 {} 0 0\" Origin=\"0 0 0\" Spacing=\"{:e} {:e} 1\">",
         g.nx, g.ny, g.dx, g.dy
     );
     let _ = writeln!(s, "<Piece Extent=\"0 {} 0 {} 0 0\">", g.nx, g.ny);
-    let _ = writeln!(s, "<CellData Scalars=\"volume_fraction\" Vectors=\"velocity\">");
+    let _ = writeln!(
+        s,
+        "<CellData Scalars=\"volume_fraction\" Vectors=\"velocity\">"
+    );
     let scalar = |s: &mut String, name: &str, f: &dyn Fn(usize) -> f64| {
-        let _ = writeln!(s, "<DataArray type=\"Float64\" Name=\"{name}\" format=\"ascii\">");
+        let _ = writeln!(
+            s,
+            "<DataArray type=\"Float64\" Name=\"{name}\" format=\"ascii\">"
+        );
         for k in 0..g.cells() {
             let _ = write!(s, "{:.7e} ", f(k));
         }
@@ -78,14 +90,20 @@ pub(crate) fn write_vti(
     scalar(&mut s, "volume_fraction", &|k| c[k]);
     scalar(&mut s, "pressure", &|k| p[k]);
     scalar(&mut s, "solid", &|k| if g.solid[k] { 1.0 } else { 0.0 });
-    let _ = writeln!(s, "<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">");
+    let _ = writeln!(
+        s,
+        "<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">"
+    );
     for j in 0..g.ny {
         for i in 0..g.nx {
             let (uc, vc) = g.centre_velocity(u, v, i, j);
             let _ = write!(s, "{uc:.7e} {vc:.7e} 0 ");
         }
     }
-    let _ = writeln!(s, "\n</DataArray>\n</CellData>\n</Piece>\n</ImageData>\n</VTKFile>");
+    let _ = writeln!(
+        s,
+        "\n</DataArray>\n</CellData>\n</Piece>\n</ImageData>\n</VTKFile>"
+    );
     write_file(path, &s)
 }
 
@@ -95,7 +113,10 @@ pub(crate) fn write_pvd(path: &Path, entries: &[(f64, String)]) -> Result<(), Vo
         "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n<Collection>\n",
     );
     for (t, f) in entries {
-        let _ = writeln!(s, "<DataSet timestep=\"{t}\" group=\"\" part=\"0\" file=\"{f}\"/>");
+        let _ = writeln!(
+            s,
+            "<DataSet timestep=\"{t}\" group=\"\" part=\"0\" file=\"{f}\"/>"
+        );
     }
     s.push_str("</Collection>\n</VTKFile>\n");
     write_file(path, &s)

@@ -79,9 +79,10 @@ impl PressureSolver {
         if grid.open_top {
             return None;
         }
-        (0..grid.ny).rev().flat_map(|j| (0..grid.nx).map(move |i| (i, j))).find_map(|(i, j)| {
-            grid.fluid(i as isize, j as isize).then(|| grid.c(i, j))
-        })
+        (0..grid.ny)
+            .rev()
+            .flat_map(|j| (0..grid.nx).map(move |i| (i, j)))
+            .find_map(|(i, j)| grid.fluid(i as isize, j as isize).then(|| grid.c(i, j)))
     }
 
     /// Builds A from the face densities and the MIC(0) preconditioner.
@@ -138,11 +139,17 @@ impl PressureSolver {
             let mut e = self.diag[k];
             if i > 0 && self.unknown[k - 1] {
                 let a = self.ax[k - 1] * self.prec[k - 1];
-                e -= a * a + TAU * self.ax[k - 1] * self.ay[k - 1] * self.prec[k - 1] * self.prec[k - 1];
+                e -= a * a
+                    + TAU * self.ax[k - 1] * self.ay[k - 1] * self.prec[k - 1] * self.prec[k - 1];
             }
             if k >= nx && self.unknown[k - nx] {
                 let a = self.ay[k - nx] * self.prec[k - nx];
-                e -= a * a + TAU * self.ay[k - nx] * self.ax[k - nx] * self.prec[k - nx] * self.prec[k - nx];
+                e -= a * a
+                    + TAU
+                        * self.ay[k - nx]
+                        * self.ax[k - nx]
+                        * self.prec[k - nx]
+                        * self.prec[k - nx];
             }
             if e < SIGMA * self.diag[k] {
                 e = self.diag[k];
@@ -229,12 +236,20 @@ impl PressureSolver {
         self.s = ax;
         if bnorm == 0.0 {
             x.iter_mut().for_each(|v| *v = 0.0);
-            return SolveStats { iterations: 0, relative_residual: 0.0, converged: true };
+            return SolveStats {
+                iterations: 0,
+                relative_residual: 0.0,
+                converged: true,
+            };
         }
         let target = self.tolerance * bnorm;
         let mut rnorm = dot(&self.r, &self.r).sqrt();
         if rnorm <= target {
-            return SolveStats { iterations: 0, relative_residual: rnorm / bnorm, converged: true };
+            return SolveStats {
+                iterations: 0,
+                relative_residual: rnorm / bnorm,
+                converged: true,
+            };
         }
         self.precondition();
         self.s.copy_from_slice(&self.z);
@@ -252,7 +267,11 @@ impl PressureSolver {
             self.z = q;
             rnorm = dot(&self.r, &self.r).sqrt();
             if rnorm <= target {
-                return SolveStats { iterations: it, relative_residual: rnorm / bnorm, converged: true };
+                return SolveStats {
+                    iterations: it,
+                    relative_residual: rnorm / bnorm,
+                    converged: true,
+                };
             }
             self.precondition();
             let sigma_new = dot(&self.z, &self.r);
@@ -262,7 +281,11 @@ impl PressureSolver {
                 self.s[k] = self.z[k] + beta * self.s[k];
             }
         }
-        SolveStats { iterations: self.max_iterations, relative_residual: rnorm / bnorm, converged: false }
+        SolveStats {
+            iterations: self.max_iterations,
+            relative_residual: rnorm / bnorm,
+            converged: false,
+        }
     }
 }
 
@@ -271,5 +294,10 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 }
 
 fn dot_masked(a: &[f64], b: &[f64], m: &[bool]) -> f64 {
-    a.iter().zip(b).zip(m).filter(|(_, &m)| m).map(|((x, y), _)| x * y).sum()
+    a.iter()
+        .zip(b)
+        .zip(m)
+        .filter(|(_, &m)| m)
+        .map(|((x, y), _)| x * y)
+        .sum()
 }

@@ -211,6 +211,7 @@ pub struct VofScene {
     #[serde(default = "d_gauge")]
     pub gauge_interval: f64,
     /// Times at which `surface_<t>.csv` is written (s). Default: the case's profile times.
+    /// Times beyond `end_time` are skipped.
     #[serde(default)]
     pub profile_times: Option<Vec<f64>>,
     /// Interval between VTK grid files (s); 0 writes none.
@@ -310,11 +311,19 @@ impl VofScene {
     /// Checks every value; the error names the field and the value.
     pub fn validate(&self) -> Result<(), VofError> {
         if self.method != "vof" {
-            return Err(invalid("method", &self.method, "a VOF scene needs method = \"vof\""));
+            return Err(invalid(
+                "method",
+                &self.method,
+                "a VOF scene needs method = \"vof\"",
+            ));
         }
         for (name, n) in [("nx", self.nx), ("ny", self.ny)] {
             if !(4..=8192).contains(&n) {
-                return Err(invalid(name, n, "the number of cells must be between 4 and 8192"));
+                return Err(invalid(
+                    name,
+                    n,
+                    "the number of cells must be between 4 and 8192",
+                ));
             }
         }
         check_pos("tank.width", self.tank.width)?;
@@ -338,34 +347,52 @@ impl VofScene {
         check_pos("gauge_interval", self.gauge_interval)?;
         check_pos("return_depth", self.return_depth)?;
         if !(self.vtk_interval.is_finite() && self.vtk_interval >= 0.0) {
-            return Err(invalid("vtk_interval", self.vtk_interval, "must be >= 0 (0 = no VTK)"));
+            return Err(invalid(
+                "vtk_interval",
+                self.vtk_interval,
+                "must be >= 0 (0 = no VTK)",
+            ));
         }
         for (k, &t) in self.profile_times_or_default().iter().enumerate() {
-            if !(t.is_finite() && t >= 0.0 && t <= self.end_time) {
+            if !(t.is_finite() && t >= 0.0) {
                 return Err(invalid(
                     &format!("profile_times[{k}]"),
                     t,
-                    &format!("must lie in [0, end_time = {}]", self.end_time),
+                    "must be finite and >= 0",
                 ));
             }
         }
         let f = &self.fluids;
         check_pos("fluids.water_density", f.water_density)?;
-        check_pos("fluids.water_kinematic_viscosity", f.water_kinematic_viscosity)?;
+        check_pos(
+            "fluids.water_kinematic_viscosity",
+            f.water_kinematic_viscosity,
+        )?;
         check_pos("fluids.air_density", f.air_density)?;
         check_pos("fluids.air_dynamic_viscosity", f.air_dynamic_viscosity)?;
         if !(f.gravity.is_finite() && f.gravity >= 0.0) {
-            return Err(invalid("fluids.gravity", f.gravity, "must be finite and >= 0"));
+            return Err(invalid(
+                "fluids.gravity",
+                f.gravity,
+                "must be finite and >= 0",
+            ));
         }
         if self.water.is_empty() {
-            return Err(VofError::Invalid("water: the scene needs at least one water block".into()));
+            return Err(VofError::Invalid(
+                "water: the scene needs at least one water block".into(),
+            ));
         }
         let (w, h) = (self.tank.width, self.tank.height);
         let tol = 1e-9 * w.max(h);
         for (list, name) in [(&self.water, "water"), (&self.obstacle, "obstacle")] {
             for (k, r) in list.iter().enumerate() {
                 let field = format!("{name}[{k}]");
-                for (c, v) in [("x_min", r.x_min), ("x_max", r.x_max), ("y_min", r.y_min), ("y_max", r.y_max)] {
+                for (c, v) in [
+                    ("x_min", r.x_min),
+                    ("x_max", r.x_max),
+                    ("y_min", r.y_min),
+                    ("y_max", r.y_max),
+                ] {
                     if !v.is_finite() {
                         return Err(invalid(&format!("{field}.{c}"), v, "must be finite"));
                     }
@@ -385,7 +412,12 @@ impl VofScene {
             }
         }
         if let Some(m) = &self.motion {
-            for (c, v) in [("motion.amplitude", m.amplitude), ("motion.f1", m.f1), ("motion.f2", m.f2), ("motion.t_stop", m.t_stop)] {
+            for (c, v) in [
+                ("motion.amplitude", m.amplitude),
+                ("motion.f1", m.f1),
+                ("motion.f2", m.f2),
+                ("motion.t_stop", m.t_stop),
+            ] {
                 if !(v.is_finite() && v >= 0.0) {
                     return Err(invalid(c, v, "must be finite and >= 0"));
                 }

@@ -54,6 +54,8 @@ pub struct Simulation {
     vs: Vec<f64>,
     rho_u: Vec<f64>,
     rho_v: Vec<f64>,
+    rho_u_old: Vec<f64>,
+    rho_v_old: Vec<f64>,
     mu: Vec<f64>,
     rhs: Vec<f64>,
     phi: Vec<f64>,
@@ -70,7 +72,13 @@ impl Simulation {
     pub fn new(scene: &VofScene) -> Result<Self, VofError> {
         scene.validate()?;
         let (nx, ny) = (scene.nx as usize, scene.ny as usize);
-        let mut grid = Grid::new(nx, ny, scene.tank.width, scene.tank.height, scene.tank.top == Top::Open);
+        let mut grid = Grid::new(
+            nx,
+            ny,
+            scene.tank.width,
+            scene.tank.height,
+            scene.tank.top == Top::Open,
+        );
         for r in &scene.obstacle {
             grid.add_solid_rect(r.x_min, r.x_max, r.y_min, r.y_max);
         }
@@ -84,20 +92,32 @@ impl Simulation {
                 if grid.solid[k] {
                     continue;
                 }
-                let f: f64 = scene.water.iter().map(|r| grid.cover_fraction(i, j, r.x_min, r.x_max, r.y_min, r.y_max)).sum();
+                let f: f64 = scene
+                    .water
+                    .iter()
+                    .map(|r| grid.cover_fraction(i, j, r.x_min, r.x_max, r.y_min, r.y_max))
+                    .sum();
                 c[k] = f.min(1.0);
             }
         }
         let scheme: Box<dyn FaceScheme> = match scene.advection {
-            AdvectionScheme::Cicsam => Box::new(Cicsam { k_gamma: scene.k_gamma }),
+            AdvectionScheme::Cicsam => Box::new(Cicsam {
+                k_gamma: scene.k_gamma,
+            }),
             AdvectionScheme::Upwind => Box::new(Upwind),
         };
         let fl = scene.fluids;
-        let nu_max = fl.water_kinematic_viscosity.max(fl.air_dynamic_viscosity / fl.air_density);
+        let nu_max = fl
+            .water_kinematic_viscosity
+            .max(fl.air_dynamic_viscosity / fl.air_density);
         let solver = PressureSolver::new(&grid, scene.tolerance, scene.max_iterations);
         let work = AdvectWork::new(&grid);
         let walls = Walls {
-            slip: if scene.tank.walls == WallCondition::FreeSlip { 1.0 } else { -1.0 },
+            slip: if scene.tank.walls == WallCondition::FreeSlip {
+                1.0
+            } else {
+                -1.0
+            },
             open_top: grid.open_top,
         };
         let (nu, nv, n) = (grid.nu(), grid.nv(), grid.cells());
@@ -113,6 +133,8 @@ impl Simulation {
             vs: vec![0.0; nv],
             rho_u: vec![0.0; nu],
             rho_v: vec![0.0; nv],
+            rho_u_old: vec![0.0; nu],
+            rho_v_old: vec![0.0; nv],
             mu: vec![0.0; n],
             rhs: vec![0.0; n],
             phi: vec![0.0; n],
@@ -154,7 +176,11 @@ impl Simulation {
 
     /// Gravity plus the frame force at time t.
     fn body_force(&self, t: f64) -> (f64, f64) {
-        let ax = self.scene.motion.map(|m| -motion_law(&m, t).2).unwrap_or(0.0);
+        let ax = self
+            .scene
+            .motion
+            .map(|m| -motion_law(&m, t).2)
+            .unwrap_or(0.0);
         (ax, -self.scene.fluids.gravity)
     }
 
@@ -184,22 +210,28 @@ impl Simulation {
         for j in 0..g.ny {
             for i in 0..=g.nx {
                 let f = g.u(i, j);
-                self.rho_u[f] = if g.u_open(i, j) {
-                    0.5 * (rho(self.c[g.c(i - 1, j)]) + rho(self.c[g.c(i, j)]))
-                } else {
-                    1.0
+                let l = (i > 0 && g.fluid(i as isize - 1, j as isize))
+                    .then(|| rho(self.c[g.c(i - 1, j)]));
+                let r =
+                    (i < g.nx && g.fluid(i as isize, j as isize)).then(|| rho(self.c[g.c(i, j)]));
+                self.rho_u[f] = match (l, r) {
+                    (Some(a), Some(b)) => 0.5 * (a + b),
+                    (Some(a), None) | (None, Some(a)) => a,
+                    (None, None) => fl.air_density,
                 };
             }
         }
         for j in 0..=g.ny {
             for i in 0..g.nx {
                 let f = g.v(i, j);
-                self.rho_v[f] = if !g.v_open(i, j) {
-                    1.0
-                } else if j == g.ny {
-                    rho(self.c[g.c(i, j - 1)])
-                } else {
-                    0.5 * (rho(self.c[g.c(i, j - 1)]) + rho(self.c[g.c(i, j)]))
+                let b = (j > 0 && g.fluid(i as isize, j as isize - 1))
+                    .then(|| rho(self.c[g.c(i, j - 1)]));
+                let a =
+                    (j < g.ny && g.fluid(i as isize, j as isize)).then(|| rho(self.c[g.c(i, j)]));
+                self.rho_v[f] = match (b, a) {
+                    (Some(x), Some(y)) => 0.5 * (x + y),
+                    (Some(x), None) | (None, Some(x)) => x,
+                    (None, None) => fl.air_density,
                 };
             }
         }
@@ -212,7 +244,11 @@ impl Simulation {
         for j in 0..g.ny {
             for i in 0..g.nx {
                 let k = g.c(i, j);
-                self.rhs[k] = if g.solid[k] { 0.0 } else { -g.divergence(&self.us, &self.vs, i, j) / dt };
+                self.rhs[k] = if g.solid[k] {
+                    0.0
+                } else {
+                    -g.divergence(&self.us, &self.vs, i, j) / dt
+                };
             }
         }
         let x = if into_p { &mut self.p } else { &mut self.phi };
@@ -290,10 +326,30 @@ impl Simulation {
     /// Advances by `dt`.
     pub fn step(&mut self, dt: f64) -> Result<StepStats, VofError> {
         let odd = self.step % 2 == 1;
-        let clip = advect(&self.grid, &mut self.c, &self.u, &self.v, dt, self.scheme.as_ref(), odd, &mut self.work);
+        self.rho_u_old.copy_from_slice(&self.rho_u);
+        self.rho_v_old.copy_from_slice(&self.rho_v);
+        let clip = advect(
+            &self.grid,
+            &mut self.c,
+            &self.u,
+            &self.v,
+            dt,
+            self.scheme.as_ref(),
+            odd,
+            &mut self.work,
+        );
         self.update_properties();
         let body = self.body_force(self.t + 0.5 * dt);
-        let pred = Predictor { grid: &self.grid, walls: self.walls, rho_u: &self.rho_u, rho_v: &self.rho_v, mu: &self.mu, body };
+        let pred = Predictor {
+            grid: &self.grid,
+            walls: self.walls,
+            rho_u: &self.rho_u,
+            rho_v: &self.rho_v,
+            rho_u_old: &self.rho_u_old,
+            rho_v_old: &self.rho_v_old,
+            mu: &self.mu,
+            body,
+        };
         pred.predict(&self.u, &self.v, dt, &mut self.us, &mut self.vs);
         let st = self.project_into_p(dt)?;
         if !st.converged {
@@ -309,7 +365,11 @@ impl Simulation {
                 self.impulse(xd)?;
             }
         }
-        let bad = self.u.iter().chain(&self.v).any(|x| !x.is_finite() || x.abs() > 1e3)
+        let bad = self
+            .u
+            .iter()
+            .chain(&self.v)
+            .any(|x| !x.is_finite() || x.abs() > 1e3)
             || self.c.iter().any(|x| !x.is_finite());
         if bad {
             return Err(VofError::Diverged {
@@ -318,7 +378,11 @@ impl Simulation {
                 what: "non-finite volume fraction or a velocity above 1000 m/s".into(),
             });
         }
-        Ok(StepStats { dt, pressure: st, clip })
+        Ok(StepStats {
+            dt,
+            pressure: st,
+            clip,
+        })
     }
 
     /// Water mass Σ c ρ_w dx dy (kg/m).
@@ -342,7 +406,10 @@ impl Simulation {
 
     /// Largest face speed (m/s).
     pub fn max_speed(&self) -> f64 {
-        self.u.iter().chain(&self.v).fold(0.0f64, |m, x| m.max(x.abs()))
+        self.u
+            .iter()
+            .chain(&self.v)
+            .fold(0.0f64, |m, x| m.max(x.abs()))
     }
 
     /// Largest |∇·u| over fluid cells (1/s).
@@ -435,7 +502,10 @@ fn gauge_definitions(scene: &VofScene) -> serde_json::Value {
         Case::Sloshing => {
             m.insert("y_left".into(), h.into());
             m.insert("y_right".into(), h.into());
-            m.insert("roof_contact".into(), "1 if any cell of the roof-adjacent row has c >= 0.5".into());
+            m.insert(
+                "roof_contact".into(),
+                "1 if any cell of the roof-adjacent row has c >= 0.5".into(),
+            );
         }
         _ => {
             m.insert("x_front".into(), "floor-adjacent row: largest x where c crosses 0.5 (to the right of the last cell with c >= 0.5); empty from the moment that cell is the right-wall cell".into());
@@ -460,7 +530,11 @@ fn is_event(t: f64, interval: f64) -> bool {
 
 /// Runs a scene to its end, writing the run folder into `out_dir`; `progress(t, end_time)`
 /// is called at every gauge row.
-pub fn run(scene: &VofScene, out_dir: &Path, progress: &mut dyn FnMut(f64, f64)) -> Result<VofSummary, VofError> {
+pub fn run(
+    scene: &VofScene,
+    out_dir: &Path,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Result<VofSummary, VofError> {
     scene.validate()?;
     std::fs::create_dir_all(out_dir).map_err(|e| output::io_err(out_dir, e))?;
     let wall = Instant::now();
@@ -495,7 +569,8 @@ pub fn run(scene: &VofScene, out_dir: &Path, progress: &mut dyn FnMut(f64, f64))
     let mut labels = Vec::new();
     let mut vtk = Vec::new();
     let mut vtk_count = 0usize;
-    let (mut solves, mut iters_total, mut iters_max, mut res_max) = (0usize, 0usize, 0usize, 0.0f64);
+    let (mut solves, mut iters_total, mut iters_max, mut res_max) =
+        (0usize, 0usize, 0usize, 0.0f64);
     let (mut clip_max, mut clip_total) = (0.0f64, 0.0f64);
     let (mut dt_min, mut dt_max) = (f64::INFINITY, 0.0f64);
     let mut max_speed = 0.0f64;
@@ -537,7 +612,8 @@ pub fn run(scene: &VofScene, out_dir: &Path, progress: &mut dyn FnMut(f64, f64))
                             }
                         }
                     };
-                    let ret = front_wall.and_then(|_| gauges::return_front(&g, c, scene.return_depth));
+                    let ret =
+                        front_wall.and_then(|_| gauges::return_front(&g, c, scene.return_depth));
                     format!(
                         "{t:.4},{},{},{},{},{mass:.6},{ke:.6e}",
                         output::opt(front),
@@ -548,11 +624,17 @@ pub fn run(scene: &VofScene, out_dir: &Path, progress: &mut dyn FnMut(f64, f64))
                 }
             };
             gauges_csv.line(&row)?;
+            gauges_csv.flush()?;
             if let Some(pc) = pocket_csv {
                 let a = gauges::air_pockets(&g, c, &sim.p, t, &mut labels);
                 pc.line(&format!(
                     "{t:.4},{},{:.6e},{:.4},{:.6e},{:.4},{:.4}",
-                    a.regions, a.area, a.mean_pressure, a.largest_area, a.largest_mean_pressure, a.open_air_pressure
+                    a.regions,
+                    a.area,
+                    a.mean_pressure,
+                    a.largest_area,
+                    a.largest_mean_pressure,
+                    a.open_air_pressure
                 ))?;
                 pockets.push(a);
             }
@@ -575,7 +657,13 @@ pub fn run(scene: &VofScene, out_dir: &Path, progress: &mut dyn FnMut(f64, f64))
         Ok(())
     };
 
-    observe(&sim, &mut gauges_csv, &mut pocket_csv, &mut files, &mut profile_done)?;
+    observe(
+        &sim,
+        &mut gauges_csv,
+        &mut pocket_csv,
+        &mut files,
+        &mut profile_done,
+    )?;
     progress(0.0, end);
     while sim.t < end - 1e-12 {
         // Next instant that must be hit exactly.
@@ -615,7 +703,13 @@ pub fn run(scene: &VofScene, out_dir: &Path, progress: &mut dyn FnMut(f64, f64))
         dt_max = dt_max.max(dt);
         max_speed = max_speed.max(sim.max_speed());
         let before = sim.t;
-        observe(&sim, &mut gauges_csv, &mut pocket_csv, &mut files, &mut profile_done)?;
+        observe(
+            &sim,
+            &mut gauges_csv,
+            &mut pocket_csv,
+            &mut files,
+            &mut profile_done,
+        )?;
         if is_event(before, gi) {
             progress(before, end);
         }
@@ -652,14 +746,24 @@ pub fn run(scene: &VofScene, out_dir: &Path, progress: &mut dyn FnMut(f64, f64))
         );
     }
     let pocket_035 = if scene.case == Case::Obstacle {
-        pockets.iter().min_by(|a, b| (a.t - 0.35).abs().total_cmp(&(b.t - 0.35).abs())).copied()
+        pockets
+            .iter()
+            .min_by(|a, b| (a.t - 0.35).abs().total_cmp(&(b.t - 0.35).abs()))
+            .copied()
     } else {
         None
     };
     let summary = VofSummary {
         case: scene.case.name(),
         method: "vof",
-        resolution: Resolution { nx: g.nx, ny: g.ny, dx: g.dx, dy: g.dy, cells, solid_cells: g.cells() - cells },
+        resolution: Resolution {
+            nx: g.nx,
+            ny: g.ny,
+            dx: g.dx,
+            dy: g.dy,
+            cells,
+            solid_cells: g.cells() - cells,
+        },
         parameters: params,
         wall_time_s: wall_time,
         steps: sim.step,

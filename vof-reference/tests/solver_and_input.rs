@@ -1,0 +1,220 @@
+//! The pressure solver, scene validation and the run folder.
+
+mod common;
+
+use ressac_vof::grid::Grid;
+use ressac_vof::pressure::PressureSolver;
+use ressac_vof::{run, VofError, VofScene};
+
+/// MIC(0)-PCG on a 1000:1 density field with an obstacle: the residual, recomputed
+/// independently with the assembled matrix, meets the tolerance, in fewer iterations than
+/// unpreconditioned CG would need (≈ n for this size).
+#[test]
+fn pressure_solver_reaches_tolerance() {
+    for open_top in [false, true] {
+        let (nx, ny) = (48, 40);
+        let mut g = Grid::new(nx, ny, 0.5, 0.4, open_top);
+        g.add_solid_rect(0.2, 0.25, 0.0, 0.1);
+        // A wavy water layer: face densities 1000 below, 1.2 above, mixed at the interface.
+        let rho_cell = |i: usize, j: usize| {
+            let y = (j as f64 + 0.5) * g.dy;
+            let h = 0.2 + 0.05 * ((i as f64) * 0.3).sin();
+            if y < h {
+                1000.0
+            } else {
+                1.2
+            }
+        };
+        let mut rho_u = vec![1.0; g.nu()];
+        let mut rho_v = vec![1.0; g.nv()];
+        for j in 0..ny {
+            for i in 1..nx {
+                rho_u[g.u(i, j)] = 0.5 * (rho_cell(i - 1, j) + rho_cell(i, j));
+            }
+        }
+        for j in 1..=ny {
+            for i in 0..nx {
+                rho_v[g.v(i, j)] = if j == ny {
+                    rho_cell(i, j - 1)
+                } else {
+                    0.5 * (rho_cell(i, j - 1) + rho_cell(i, j))
+                };
+            }
+        }
+        let tol = 1e-10;
+        let mut s = PressureSolver::new(&g, tol, 2000);
+        s.assemble(&g, &rho_u, &rho_v);
+        // A right-hand side that sums to zero (compatible with the closed tank).
+        let mut b = vec![0.0; g.cells()];
+        let mut sum = 0.0;
+        let mut count = 0.0;
+        for k in 0..g.cells() {
+            if s.unknown[k] {
+                b[k] = ((k * 7919) % 101) as f64 / 101.0 - 0.5;
+                sum += b[k];
+                count += 1.0;
+            }
+        }
+        for k in 0..g.cells() {
+            if s.unknown[k] {
+                b[k] -= sum / count;
+            }
+        }
+        let mut x = vec![0.0; g.cells()];
+        let st = s.solve(&b, &mut x);
+        assert!(st.converged, "not converged: {st:?}");
+        let mut ax = vec![0.0; g.cells()];
+        s.apply(&x, &mut ax);
+        let r: f64 = (0..g.cells())
+            .filter(|&k| s.unknown[k])
+            .map(|k| (b[k] - ax[k]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        let bn: f64 = b.iter().map(|v| v * v).sum::<f64>().sqrt();
+        assert!(r <= 1.01 * tol * bn, "residual {r:e} vs {:e}", tol * bn);
+        assert!(st.iterations < 400, "{} iterations", st.iterations);
+        println!(
+            "open_top = {open_top}: {} MIC(0)-PCG iterations to {tol:e}",
+            st.iterations
+        );
+    }
+}
+
+fn parse(text: &str) -> Result<VofScene, String> {
+    toml::from_str::<VofScene>(text).map_err(|e| e.to_string())
+}
+
+const GOOD: &str = r#"
+method = "vof"
+case = "dam_break"
+nx = 16
+ny = 16
+end_time = 0.3
+vtk_interval = 0.1
+[tank]
+width = 0.584
+height = 0.584
+[[water]]
+x_min = 0.0
+x_max = 0.146
+y_min = 0.0
+y_max = 0.292
+"#;
+
+/// Bad scenes give an error naming the field, never a panic.
+#[test]
+fn bad_input_is_an_error() {
+    let good = parse(GOOD).unwrap();
+    good.validate().unwrap();
+    let cases: Vec<(&str, &str, &str)> = vec![
+        ("nx = 16", "nx = -16", "nx = -16"),
+        ("ny = 16", "ny = 0", "ny = 0"),
+        ("end_time = 0.3", "end_time = -1.0", "end_time"),
+        ("x_max = 0.146", "x_max = 0.7", "outside the tank"),
+        ("y_min = 0.0", "y_min = 0.5", "empty rectangle"),
+        ("method = \"vof\"", "method = \"sph\"", "method"),
+        ("vtk_interval = 0.1", "vtk_interval = -0.1", "vtk_interval"),
+        ("width = 0.584", "width = 0.0", "tank.width"),
+    ];
+    for (from, to, needle) in cases {
+        let s = parse(&GOOD.replace(from, to)).unwrap();
+        let err = s.validate().expect_err(to).to_string();
+        assert!(
+            err.contains(needle),
+            "{to}: message {err:?} lacks {needle:?}"
+        );
+        assert!(matches!(
+            run(&s, &common::scratch("bad"), &mut |_, _| {}),
+            Err(VofError::Invalid(_))
+        ));
+    }
+    // Courant number out of range, an obstacle thinner than a cell.
+    let mut s = parse(GOOD).unwrap();
+    s.courant = 2.0;
+    assert!(s.validate().unwrap_err().to_string().contains("courant"));
+    let mut s = parse(GOOD).unwrap();
+    s.obstacle.push(ressac_vof::Rect {
+        x_min: 0.3,
+        x_max: 0.301,
+        y_min: 0.0,
+        y_max: 0.05,
+    });
+    assert!(s
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .contains("obstacle[0]"));
+    // Unknown keys and wrong types are deserialisation errors.
+    assert!(parse(&GOOD.replace("nx = 16", "nx = 16\ncourrant = 0.1"))
+        .unwrap_err()
+        .contains("courrant"));
+    assert!(parse(&GOOD.replace("nx = 16", "nx = \"sixteen\"")).is_err());
+    assert!(parse(&GOOD.replace("case = \"dam_break\"", "case = \"tsunami\"")).is_err());
+}
+
+/// The shipped scene files parse and validate.
+#[test]
+fn shipped_scenes_validate() {
+    for f in [
+        "vof_dam_break.toml",
+        "vof_sloshing.toml",
+        "vof_obstacle.toml",
+    ] {
+        let s = common::scene(f, "");
+        s.validate().unwrap_or_else(|e| panic!("{f}: {e}"));
+    }
+}
+
+/// A short run writes the run folder with the exact gauge columns.
+#[test]
+fn run_folder_schema() {
+    let dir = common::scratch("schema");
+    let s = parse(GOOD).unwrap();
+    let mut calls = 0;
+    let sum = run(&s, &dir, &mut |_, _| calls += 1).unwrap();
+    assert!(calls >= 30);
+    let gauges = std::fs::read_to_string(dir.join("gauges.csv")).unwrap();
+    let mut lines = gauges.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "t,x_front,h_left,h_right,x_return,mass,kinetic_energy"
+    );
+    assert_eq!(lines.count(), 31);
+    let surf = std::fs::read_to_string(dir.join("surface_0.20.csv")).unwrap();
+    assert!(surf.starts_with("x,y\n") && surf.lines().count() > 10);
+    assert!(dir.join("vof.pvd").exists() && dir.join("vof_00003.vti").exists());
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    for key in [
+        "case",
+        "method",
+        "resolution",
+        "parameters",
+        "wall_time_s",
+        "steps",
+        "cell_steps_per_second",
+        "mass_error",
+        "max_clipping",
+        "pressure_solver",
+    ] {
+        assert!(json.get(key).is_some(), "summary.json lacks {key}");
+    }
+    assert_eq!(json["method"], "vof");
+    assert_eq!(json["resolution"]["cells"], 256);
+    assert!(sum.mass_error.abs() < 1e-6);
+    // Sloshing columns and the obstacle's air pocket output.
+    let dir = common::scratch("schema-slosh");
+    let s = common::scene("vof_sloshing.toml", "nx = 20\nny = 10\nend_time = 0.05");
+    let sum = run(&s, &dir, &mut |_, _| {}).unwrap();
+    let gauges = std::fs::read_to_string(dir.join("gauges.csv")).unwrap();
+    assert_eq!(
+        gauges.lines().next().unwrap(),
+        "t,y_left,y_right,roof_contact,mass,kinetic_energy"
+    );
+    assert!(sum.first_roof_contact.is_none());
+    let dir = common::scratch("schema-obst");
+    let s = common::scene("vof_obstacle.toml", "nx = 24\nny = 24\nend_time = 0.02");
+    let sum = run(&s, &dir, &mut |_, _| {}).unwrap();
+    assert!(sum.air_pocket.is_some() && dir.join("air_pocket.csv").exists());
+    assert_eq!(sum.resolution.solid_cells, 2);
+}
