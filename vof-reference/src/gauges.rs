@@ -51,23 +51,33 @@ pub fn column_height(g: &Grid, c: &[f64], i: usize) -> Option<f64> {
     }
 }
 
-/// The floor front: `Err(())` when the water touches the right wall, `Ok(None)` when there is
-/// no water on the floor.
-pub fn floor_front(g: &Grid, c: &[f64]) -> Result<Option<f64>, ()> {
+/// The state of the floor front.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Front {
+    /// No floor cell has c ≥ 0.5.
+    Dry,
+    /// The front is at this x (m).
+    At(f64),
+    /// The right-wall floor cell has c ≥ 0.5.
+    AtRightWall,
+}
+
+/// The floor front, see the module docs.
+pub fn floor_front(g: &Grid, c: &[f64]) -> Front {
     let Some(i) = (0..g.nx)
         .rev()
         .find(|&i| g.fluid(i as isize, 0) && c[g.c(i, 0)] >= 0.5)
     else {
-        return Ok(None);
+        return Front::Dry;
     };
     if i + 1 == g.nx {
-        return Err(());
+        return Front::AtRightWall;
     }
     if !g.fluid(i as isize + 1, 0) {
-        return Ok(Some((i + 1) as f64 * g.dx));
+        return Front::At((i + 1) as f64 * g.dx);
     }
     let (ca, cb) = (c[g.c(i, 0)], c[g.c(i + 1, 0)]);
-    Ok(Some((i as f64 + 0.5 + (ca - 0.5) / (ca - cb)) * g.dx))
+    Front::At((i as f64 + 0.5 + (ca - 0.5) / (ca - cb)) * g.dx)
 }
 
 /// The returning wave front, see the module docs.

@@ -21,6 +21,8 @@
 //! Computer Graphics", 2008). It stops when `‖b − A p‖₂ ≤ tol ‖b‖₂`; the previous step's
 //! pressure is the initial guess.
 
+#![allow(clippy::needless_range_loop)] // index loops mirror the stencil formulas
+
 use crate::grid::Grid;
 
 /// Statistics of one solve.

@@ -605,8 +605,9 @@ pub fn run(
                         None
                     } else {
                         match gauges::floor_front(&g, c) {
-                            Ok(x) => x,
-                            Err(()) => {
+                            gauges::Front::At(x) => Some(x),
+                            gauges::Front::Dry => None,
+                            gauges::Front::AtRightWall => {
                                 front_wall = Some(t);
                                 None
                             }
@@ -714,7 +715,6 @@ pub fn run(
             progress(before, end);
         }
     }
-    drop(observe);
     gauges_csv.flush()?;
     if let Some(pc) = pocket_csv.as_mut() {
         pc.flush()?;

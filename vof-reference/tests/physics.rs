@@ -36,7 +36,8 @@ fn dam_break_conserves_mass_and_bounds() {
         for &c in &sim.c {
             worst = worst.max(-c).max(c - 1.0);
         }
-        if t_wall.is_none() && gauges::floor_front(&sim.grid, &sim.c).is_err() {
+        if t_wall.is_none() && gauges::floor_front(&sim.grid, &sim.c) == gauges::Front::AtRightWall
+        {
             t_wall = Some(sim.t);
         }
     }

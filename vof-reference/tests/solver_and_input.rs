@@ -1,5 +1,7 @@
 //! The pressure solver, scene validation and the run folder.
 
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 
 use ressac_vof::grid::Grid;
