@@ -1,0 +1,43 @@
+//! The equation-of-state plugin trait.
+//!
+//! In weakly-compressible SPH the pressure is an explicit function of density. Ressac
+//! evaluates it once per particle per right-hand-side evaluation, before the pair loop, so an
+//! equation of state never runs per pair; the batched [`EquationOfState::evaluate`] is
+//! monomorphised inside each implementation.
+
+use crate::error::SceneError;
+use std::fmt::Debug;
+
+/// The reference state an equation of state is calibrated against.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EosReference {
+    /// Reference (rest) density ρ0, kg/m³.
+    pub density: f64,
+    /// Reference sound speed c0, m/s.
+    pub sound_speed: f64,
+}
+
+/// An equation of state `p(ρ)` named in a scene file (`[eos] type = "Tait"`).
+#[typetag::serde(tag = "type")]
+pub trait EquationOfState: Debug + Send + Sync {
+    /// Calibrates the law against the reference state; called once before a run.
+    /// Returns an error naming the offending parameter when the law cannot be built.
+    fn calibrate(&mut self, reference: EosReference) -> Result<(), SceneError>;
+    /// Pressure at density `rho`.
+    fn pressure(&self, rho: f64) -> f64;
+    /// Density at pressure `p` (the inverse law, used to set hydrostatic initial states).
+    fn density(&self, p: f64) -> f64;
+    /// Sound speed `sqrt(dp/dρ)` at density `rho`.
+    fn sound_speed(&self, rho: f64) -> f64;
+    /// Pressures and sound speeds for a slice of densities.
+    fn evaluate(&self, rho: &[f64], pressure: &mut [f64], sound_speed: &mut [f64]) {
+        for ((r, p), c) in rho
+            .iter()
+            .zip(pressure.iter_mut())
+            .zip(sound_speed.iter_mut())
+        {
+            *p = self.pressure(*r);
+            *c = self.sound_speed(*r);
+        }
+    }
+}

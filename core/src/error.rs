@@ -1,0 +1,91 @@
+//! Errors: scene errors (bad input, found before any computation) and run errors (a run that
+//! stopped, with the step, time, particle and reason).
+
+use thiserror::Error;
+
+/// A problem with a scene, reported before any computation. The message names the field and
+/// the value.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum SceneError {
+    /// A field holds a value outside its allowed range.
+    #[error("scene field `{field}` = {value}: {reason}")]
+    InvalidValue {
+        /// Dotted path of the field (e.g. `resolution.spacing`).
+        field: String,
+        /// The value as written.
+        value: String,
+        /// Why it is rejected.
+        reason: String,
+    },
+    /// The scene file could not be parsed (syntax, missing field, wrong type, unknown plugin).
+    #[error("scene file: {0}")]
+    Parse(String),
+    /// A plugin cannot be used as configured.
+    #[error("plugin `{plugin}`: {reason}")]
+    Plugin {
+        /// The plugin's name.
+        plugin: String,
+        /// Why it cannot be used.
+        reason: String,
+    },
+}
+
+impl SceneError {
+    /// Shorthand for [`SceneError::InvalidValue`].
+    pub fn invalid(
+        field: impl Into<String>,
+        value: impl ToString,
+        reason: impl Into<String>,
+    ) -> Self {
+        SceneError::InvalidValue {
+            field: field.into(),
+            value: value.to_string(),
+            reason: reason.into(),
+        }
+    }
+}
+
+/// Why a run stopped.
+#[derive(Debug, Error, Clone)]
+#[error("run stopped at step {step}, t = {time:.6} s, particle {particle}: {quantity}: {reason}")]
+pub struct RunError {
+    /// Step number at which the failure was detected.
+    pub step: u64,
+    /// Simulated time, s.
+    pub time: f64,
+    /// The particle's stable id (its index at creation), or `-` when no single particle is at fault.
+    pub particle: String,
+    /// The quantity that failed (e.g. `density`, `position`, `time step`).
+    pub quantity: String,
+    /// What went wrong and the likely cause.
+    pub reason: String,
+}
+
+/// Any error of Ressac.
+#[derive(Debug, Error)]
+pub enum Error {
+    /// Bad input.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// A failed run.
+    #[error(transparent)]
+    Run(#[from] RunError),
+    /// File output.
+    #[error("output {path}: {message}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The system message.
+        message: String,
+    },
+}
+
+impl Error {
+    /// Wraps an I/O error with the path it concerns.
+    pub fn io(path: &std::path::Path, err: impl std::fmt::Display) -> Self {
+        Error::Io {
+            path: path.display().to_string(),
+            message: err.to_string(),
+        }
+    }
+}

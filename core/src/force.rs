@@ -1,0 +1,377 @@
+//! The fused WCSPH interaction pass.
+//!
+//! One pass over the neighbours of every fluid particle computes, together:
+//! - the continuity equation (paper eq. 14): `dρ_i/dt = Σ_j m_j (v_i − v_j)·∇_i W_ij`,
+//! - the momentum equation (paper eq. 13):
+//!   `dv_i/dt = g − Σ_j m_j (p_i/ρ_i² + p_j/ρ_j²) ∇_i W_ij`,
+//! - the chosen viscosity and density-diffusion terms ([`crate::pair_terms`]),
+//! - the time-step quantities (largest acceleration, largest `c_i + max_j |μ_ij|`).
+//!
+//! It is a gather: each particle sums over its own neighbours and writes only its own
+//! entries, so it runs in parallel without races and gives bitwise the same result on any
+//! number of threads. The pass is monomorphised over the kernel and the two pair terms:
+//! [`ForceSpec::build`] turns a run-time choice into one concrete loop.
+
+use crate::kernel::{Kernel, KernelEval};
+use crate::neighbours::{CellGrid, ParticleSet};
+use crate::pair_terms::{
+    ArtificialViscosity, DensityDiffusion, DiffusionChoice, DiffusionTerm, LaminarViscosity,
+    NoDiffusion, NoViscosity, PairData, ViscosityChoice, ViscosityTerm,
+};
+use crate::vector::Vector;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Smallest number of particles a rayon task handles.
+pub const MIN_CHUNK: usize = 512;
+
+/// What the interaction pass reads.
+pub struct PassInput<'a, V: Vector> {
+    /// The neighbour grid (particles sorted by cell).
+    pub grid: &'a CellGrid,
+    /// Number of fluid particles (indices `0..fluid_count`).
+    pub fluid_count: usize,
+    /// Positions of all particles.
+    pub position: &'a [V],
+    /// Velocities of all particles (wall velocity for boundary particles).
+    pub velocity: &'a [V],
+    /// Densities.
+    pub density: &'a [f64],
+    /// Pressures.
+    pub pressure: &'a [f64],
+    /// Sound speeds.
+    pub sound_speed: &'a [f64],
+    /// Masses.
+    pub mass: &'a [f64],
+    /// Body acceleration added to every fluid particle (gravity, tank-frame inertia).
+    pub body_acceleration: V,
+    /// Whether boundary particles take part in the sums of fluid particles.
+    pub boundary_in_sums: bool,
+    /// Whether boundary particles evolve their density by continuity (dynamic boundaries).
+    pub boundary_density_evolves: bool,
+}
+
+/// What the interaction pass writes.
+pub struct PassOutput<'a, V: Vector> {
+    /// dv/dt of every particle (only fluid entries are written).
+    pub acceleration: &'a mut [V],
+    /// dρ/dt of every particle (boundary entries only when their density evolves).
+    pub density_rate: &'a mut [f64],
+    /// Neighbour count of every fluid particle.
+    pub neighbours: &'a mut [u32],
+}
+
+/// Time-step and cost quantities gathered by a pass.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PassStats {
+    /// max_i |dv_i/dt|.
+    pub max_acceleration: f64,
+    /// max_i (c_i + max_j |μ_ij|), the signal speed of the CFL criterion.
+    pub max_signal_speed: f64,
+    /// Number of pair interactions evaluated.
+    pub interactions: u64,
+    /// Index of the fluid particle with the fewest neighbours, and their number.
+    pub min_neighbours: (usize, u32),
+}
+
+impl PassStats {
+    fn merge(self, other: Self) -> Self {
+        Self {
+            max_acceleration: self.max_acceleration.max(other.max_acceleration),
+            max_signal_speed: self.max_signal_speed.max(other.max_signal_speed),
+            interactions: self.interactions + other.interactions,
+            min_neighbours: if other.min_neighbours.1 < self.min_neighbours.1 {
+                other.min_neighbours
+            } else {
+                self.min_neighbours
+            },
+        }
+    }
+    fn empty() -> Self {
+        Self {
+            min_neighbours: (0, u32::MAX),
+            ..Self::default()
+        }
+    }
+}
+
+/// A right-hand-side evaluator: the monomorphised interaction pass behind a trait object
+/// (one virtual call per evaluation, none per pair).
+pub trait ForceModel<V: Vector>: Send + Sync {
+    /// A one-line description (kernel, viscosity, diffusion and their parameters).
+    fn describe(&self) -> String;
+    /// Kernel support radius, m.
+    fn support_radius(&self) -> f64;
+    /// `W(r)` of the pass's kernel (for gauges and diagnostics).
+    fn kernel_value(&self, r: f64) -> f64;
+    /// Evaluates dv/dt and dρ/dt.
+    fn evaluate(&self, input: &PassInput<V>, output: &mut PassOutput<V>) -> PassStats;
+}
+
+/// The parameters of the interaction pass that do not depend on the kernel.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct ForceSpec {
+    /// Space dimension.
+    pub dimension: usize,
+    /// Smoothing length h, m.
+    pub smoothing_length: f64,
+    /// Reference density ρ0.
+    pub reference_density: f64,
+    /// Reference sound speed c0.
+    pub reference_sound_speed: f64,
+    /// Kinematic viscosity ν (laminar viscosity).
+    pub kinematic_viscosity: f64,
+    /// Gravity, m/s² (for the hydrostatic correction of density diffusion).
+    pub gravity: Vec<f64>,
+    /// Viscosity term.
+    pub viscosity: ViscosityChoice,
+    /// Density-diffusion term.
+    pub diffusion: DiffusionChoice,
+}
+
+impl ForceSpec {
+    /// The monomorphised pass for `kernel` with this spec's pair terms.
+    pub fn build<K: Kernel, V: Vector>(&self, kernel: K) -> Box<dyn ForceModel<V>> {
+        assert_eq!(self.dimension, V::DIM, "ForceSpec dimension");
+        let eval = KernelEval::new(kernel, self.smoothing_length, V::DIM);
+        match self.viscosity {
+            ViscosityChoice::None => self.with_viscosity::<K, V, _>(eval, NoViscosity),
+            ViscosityChoice::Artificial { alpha, beta } => {
+                self.with_viscosity::<K, V, _>(eval, ArtificialViscosity { alpha, beta })
+            }
+            ViscosityChoice::Laminar => self.with_viscosity::<K, V, _>(
+                eval,
+                LaminarViscosity {
+                    kinematic_viscosity: self.kinematic_viscosity,
+                },
+            ),
+        }
+    }
+
+    fn with_viscosity<K: Kernel, V: Vector, Vis: ViscosityTerm<V>>(
+        &self,
+        kernel: KernelEval<K>,
+        viscosity: Vis,
+    ) -> Box<dyn ForceModel<V>> {
+        let description = format!(
+            "kernel {:?}, h = {:.4e} m, viscosity {:?}, density diffusion {:?}",
+            kernel.kernel, self.smoothing_length, self.viscosity, self.diffusion
+        );
+        let diffusion = |delta: f64, hydrostatic: bool| {
+            let g = V::from_slice(&self.gravity);
+            DensityDiffusion {
+                coefficient: delta * self.smoothing_length * self.reference_sound_speed,
+                hydrostatic_gradient: if hydrostatic {
+                    g * (self.reference_density
+                        / (self.reference_sound_speed * self.reference_sound_speed))
+                } else {
+                    V::ZERO
+                },
+            }
+        };
+        match self.diffusion {
+            DiffusionChoice::None => Box::new(FusedPass {
+                kernel,
+                viscosity,
+                diffusion: NoDiffusion,
+                description,
+            }),
+            DiffusionChoice::MolteniColagrossi { delta } => Box::new(FusedPass {
+                kernel,
+                viscosity,
+                diffusion: diffusion(delta, false),
+                description,
+            }),
+            DiffusionChoice::Fourtakas { delta } => Box::new(FusedPass {
+                kernel,
+                viscosity,
+                diffusion: diffusion(delta, true),
+                description,
+            }),
+        }
+    }
+}
+
+/// The interaction pass for one kernel and one pair of terms.
+pub struct FusedPass<K: Kernel, Vis, Diff> {
+    /// Kernel bound to h and the dimension.
+    pub kernel: KernelEval<K>,
+    /// Viscosity term.
+    pub viscosity: Vis,
+    /// Density-diffusion term.
+    pub diffusion: Diff,
+    /// Human-readable description.
+    pub description: String,
+}
+
+impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
+    /// Sums over the neighbours of fluid particle i; returns (dv_i/dt, dρ_i/dt, stats).
+    #[inline(always)]
+    fn fluid_particle<V: Vector>(&self, i: usize, input: &PassInput<V>) -> (V, f64, PassStats)
+    where
+        Vis: ViscosityTerm<V>,
+        Diff: DiffusionTerm<V>,
+    {
+        let h = self.kernel.h;
+        let eta2 = 0.01 * h * h;
+        let x_i = input.position[i];
+        let v_i = input.velocity[i];
+        let rho_i = input.density[i];
+        let c_i = input.sound_speed[i];
+        let p_term_i = input.pressure[i] / (rho_i * rho_i);
+        let mut acceleration = V::ZERO;
+        let mut density_rate = 0.0;
+        let mut max_mu: f64 = 0.0;
+        let mut neighbours = 0u32;
+        let mut pair_sum = |j: usize, offset: V, r2: f64, fluid: bool| {
+            if j == i {
+                return;
+            }
+            neighbours += 1;
+            let r = r2.sqrt();
+            let gradient = offset * self.kernel.gradient_factor(r);
+            let relative_velocity = v_i - input.velocity[j];
+            let rho_j = input.density[j];
+            let m_j = input.mass[j];
+            let mu = h * relative_velocity.dot(offset) / (r2 + eta2);
+            max_mu = max_mu.max(mu.abs());
+            // Continuity, eq. (14).
+            density_rate += m_j * relative_velocity.dot(gradient);
+            // Momentum, eq. (13).
+            let p_term_j = input.pressure[j] / (rho_j * rho_j);
+            acceleration -= gradient * (m_j * (p_term_i + p_term_j));
+            let pair = PairData {
+                offset,
+                distance_squared: r2,
+                gradient,
+                relative_velocity,
+                density_i: rho_i,
+                density_j: rho_j,
+                mass_j: m_j,
+                sound_speed_i: c_i,
+                sound_speed_j: input.sound_speed[j],
+                smoothing_length: h,
+                mu,
+            };
+            acceleration += self.viscosity.acceleration(&pair);
+            if fluid {
+                density_rate += self.diffusion.density_rate(&pair);
+            }
+        };
+        let r2_max = self.kernel.radius_squared;
+        input.grid.for_each_neighbour(
+            x_i,
+            input.position,
+            r2_max,
+            ParticleSet::Fluid,
+            |j, d, r2| pair_sum(j, d, r2, true),
+        );
+        if input.boundary_in_sums {
+            input.grid.for_each_neighbour(
+                x_i,
+                input.position,
+                r2_max,
+                ParticleSet::Boundary,
+                |j, d, r2| pair_sum(j, d, r2, false),
+            );
+        }
+        acceleration += input.body_acceleration;
+        let stats = PassStats {
+            max_acceleration: acceleration.norm(),
+            max_signal_speed: c_i + max_mu,
+            interactions: neighbours as u64,
+            min_neighbours: (i, neighbours),
+        };
+        (acceleration, density_rate, stats)
+    }
+
+    /// Continuity for a boundary particle whose density evolves (dynamic boundaries): the
+    /// sum runs over fluid neighbours only, since wall particles of one rigid body have no
+    /// relative velocity.
+    #[inline(always)]
+    fn boundary_particle<V: Vector>(&self, b: usize, input: &PassInput<V>) -> (f64, u64) {
+        let x_b = input.position[b];
+        let v_b = input.velocity[b];
+        let mut density_rate = 0.0;
+        let mut count = 0u64;
+        input.grid.for_each_neighbour(
+            x_b,
+            input.position,
+            self.kernel.radius_squared,
+            ParticleSet::Fluid,
+            |j, offset, r2| {
+                let gradient = offset * self.kernel.gradient_factor(r2.sqrt());
+                density_rate += input.mass[j] * (v_b - input.velocity[j]).dot(gradient);
+                count += 1;
+            },
+        );
+        (density_rate, count)
+    }
+}
+
+impl<V, K, Vis, Diff> ForceModel<V> for FusedPass<K, Vis, Diff>
+where
+    V: Vector,
+    K: Kernel,
+    Vis: ViscosityTerm<V>,
+    Diff: DiffusionTerm<V>,
+{
+    fn describe(&self) -> String {
+        self.description.clone()
+    }
+
+    fn support_radius(&self) -> f64 {
+        self.kernel.radius
+    }
+
+    fn kernel_value(&self, r: f64) -> f64 {
+        self.kernel.value(r)
+    }
+
+    fn evaluate(&self, input: &PassInput<V>, output: &mut PassOutput<V>) -> PassStats {
+        let nf = input.fluid_count;
+        let (acc_fluid, acc_boundary) = output.acceleration.split_at_mut(nf);
+        let (rate_fluid, rate_boundary) = output.density_rate.split_at_mut(nf);
+        let mut stats = acc_fluid
+            .par_iter_mut()
+            .zip(rate_fluid.par_iter_mut())
+            .zip(output.neighbours[..nf].par_iter_mut())
+            .enumerate()
+            .with_min_len(MIN_CHUNK)
+            .fold(PassStats::empty, |stats, (i, ((acc, rate), count))| {
+                let (a, d, s) = self.fluid_particle(i, input);
+                *acc = a;
+                *rate = d;
+                *count = s.min_neighbours.1;
+                stats.merge(s)
+            })
+            .reduce(PassStats::empty, PassStats::merge);
+        acc_boundary.iter_mut().for_each(|a| *a = V::ZERO);
+        if input.boundary_density_evolves {
+            let boundary_pairs: u64 = rate_boundary
+                .par_iter_mut()
+                .enumerate()
+                .with_min_len(MIN_CHUNK)
+                .map(|(k, rate)| {
+                    let (d, count) = self.boundary_particle(nf + k, input);
+                    *rate = d;
+                    count
+                })
+                .sum();
+            stats.interactions += boundary_pairs;
+        } else {
+            rate_boundary.iter_mut().for_each(|r| *r = 0.0);
+        }
+        stats
+    }
+}
+
+/// A user-supplied pair pass that runs after the fused pass and adds to its results (surface
+/// tension, a new viscosity law, ...). It gets the neighbour grid and the particle fields and
+/// writes only fluid entries. Coarse-grained: one virtual call per evaluation.
+pub trait ExtraPairPass<V: Vector>: Send + Sync {
+    /// Name for summaries.
+    fn name(&self) -> String;
+    /// Adds to dv/dt and dρ/dt of fluid particles.
+    fn add(&self, input: &PassInput<V>, support_radius: f64, output: &mut PassOutput<V>);
+}

@@ -1,0 +1,45 @@
+//! The time-integrator plugin trait.
+//!
+//! An integrator advances the ODE system `dx/dt = v`, `dv/dt = a(x, v, ρ, t)`,
+//! `dρ/dt = D(x, v, ρ, t)` by one step. It sees the state as flat `f64` slices, so one
+//! implementation serves 2D and 3D. It may keep scratch buffers between steps (allocated on
+//! the first step, reused after: no allocation inside a step).
+
+use crate::error::RunError;
+use std::fmt::Debug;
+
+/// The integrated state and its last derivatives, as flat slices.
+pub struct OdeState<'a> {
+    /// Positions of the moving particles (DIM values each).
+    pub position: &'a mut [f64],
+    /// Their velocities.
+    pub velocity: &'a mut [f64],
+    /// Densities of every particle whose density evolves.
+    pub density: &'a mut [f64],
+    /// dv/dt from the last evaluation (same layout as `velocity`).
+    pub acceleration: &'a [f64],
+    /// dρ/dt from the last evaluation (same layout as `density`).
+    pub density_rate: &'a [f64],
+}
+
+/// The system an integrator advances.
+pub trait OdeSystem {
+    /// The state and the derivatives of the last evaluation.
+    fn state(&mut self) -> OdeState<'_>;
+    /// Evaluates the derivatives at the current state and time `t`.
+    fn evaluate(&mut self, t: f64) -> Result<(), RunError>;
+    /// True when the stored derivatives belong to the current state (set after a build or an
+    /// evaluation, cleared when the state is changed from outside).
+    fn derivatives_current(&self) -> bool;
+}
+
+/// A time integrator named in a scene file (`[integrator] type = "Symplectic"`).
+#[typetag::serde(tag = "type")]
+pub trait Integrator: Debug + Send + Sync {
+    /// Right-hand-side evaluations per step.
+    fn evaluations_per_step(&self) -> usize;
+    /// Formal order of accuracy in dt.
+    fn order(&self) -> usize;
+    /// Advances the system from `t` to `t + dt`.
+    fn step(&mut self, system: &mut dyn OdeSystem, t: f64, dt: f64) -> Result<(), RunError>;
+}

@@ -1,0 +1,124 @@
+//! Smoothing kernels: the static [`Kernel`] trait used inside the pair loop, the
+//! [`KernelPlugin`] trait that names a kernel in a scene file, and [`KernelEval`], a kernel
+//! bound to a smoothing length and a dimension.
+//!
+//! A kernel is written as `W(r, h) = σ_d / h^d · f(q)` with `q = r / h`, where `f` is the
+//! dimensionless shape and `σ_d` the normalisation that makes `∫ W dV = 1` in `d` dimensions.
+//! Its gradient is `∇_i W_ij = σ_d / h^(d+1) · f'(q) · (x_i − x_j) / r`.
+
+use crate::force::{ForceModel, ForceSpec};
+use glam::{DVec2, DVec3};
+use std::fmt::Debug;
+
+/// A smoothing kernel shape. Implementations are small `Copy` values: the pair loop is
+/// monomorphised over them, so every call inlines.
+pub trait Kernel: Copy + Send + Sync + Debug + 'static {
+    /// Support radius in units of h: `f(q) = 0` for `q ≥ support()`.
+    fn support(&self) -> f64;
+    /// The dimensionless shape `f(q)`.
+    fn shape(&self, q: f64) -> f64;
+    /// Its derivative `f'(q)`.
+    fn shape_derivative(&self, q: f64) -> f64;
+    /// Normalisation `σ_d` for `dim` = 1, 2 or 3 dimensions.
+    fn normalisation(&self, dim: usize) -> f64;
+}
+
+/// A kernel with its smoothing length and dimension folded into constants.
+#[derive(Clone, Copy, Debug)]
+pub struct KernelEval<K: Kernel> {
+    /// The kernel shape.
+    pub kernel: K,
+    /// Smoothing length h.
+    pub h: f64,
+    inv_h: f64,
+    value_scale: f64,
+    gradient_scale: f64,
+    /// Support radius in metres (support() · h).
+    pub radius: f64,
+    /// Its square.
+    pub radius_squared: f64,
+}
+
+impl<K: Kernel> KernelEval<K> {
+    /// Binds `kernel` to smoothing length `h` in `dim` dimensions.
+    pub fn new(kernel: K, h: f64, dim: usize) -> Self {
+        let sigma = kernel.normalisation(dim);
+        let radius = kernel.support() * h;
+        Self {
+            kernel,
+            h,
+            inv_h: 1.0 / h,
+            value_scale: sigma / h.powi(dim as i32),
+            gradient_scale: sigma / h.powi(dim as i32 + 1),
+            radius,
+            radius_squared: radius * radius,
+        }
+    }
+
+    /// `W(r)`.
+    #[inline(always)]
+    pub fn value(&self, r: f64) -> f64 {
+        self.value_scale * self.kernel.shape(r * self.inv_h)
+    }
+
+    /// The scalar `F(r)` such that `∇_i W_ij = F(r) · (x_i − x_j)`; zero at r = 0.
+    #[inline(always)]
+    pub fn gradient_factor(&self, r: f64) -> f64 {
+        if r <= 0.0 {
+            return 0.0;
+        }
+        self.gradient_scale * self.kernel.shape_derivative(r * self.inv_h) / r
+    }
+}
+
+/// The dimension-erased view of a kernel, for code outside the pair loop (gauges, reports,
+/// test helpers). Every [`Kernel`] has it.
+pub trait DynKernel: Send + Sync + Debug {
+    /// Support radius in units of h.
+    fn support_dyn(&self) -> f64;
+    /// The shape `f(q)`.
+    fn shape_dyn(&self, q: f64) -> f64;
+    /// The derivative `f'(q)`.
+    fn shape_derivative_dyn(&self, q: f64) -> f64;
+    /// The normalisation `σ_d`.
+    fn normalisation_dyn(&self, dim: usize) -> f64;
+    /// `W(r, h)` in `dim` dimensions.
+    fn value_dyn(&self, r: f64, h: f64, dim: usize) -> f64 {
+        self.normalisation_dyn(dim) / h.powi(dim as i32) * self.shape_dyn(r / h)
+    }
+}
+
+impl<K: Kernel> DynKernel for K {
+    fn support_dyn(&self) -> f64 {
+        self.support()
+    }
+    fn shape_dyn(&self, q: f64) -> f64 {
+        self.shape(q)
+    }
+    fn shape_derivative_dyn(&self, q: f64) -> f64 {
+        self.shape_derivative(q)
+    }
+    fn normalisation_dyn(&self, dim: usize) -> f64 {
+        self.normalisation(dim)
+    }
+}
+
+/// A kernel named in a scene file (`[kernel] type = "WendlandC2"`).
+///
+/// The two `force_model_*` methods turn the run-time choice into a monomorphised pair loop;
+/// an implementation is always `spec.build(*self)`:
+///
+/// ```ignore
+/// #[typetag::serde(name = "MyKernel")]
+/// impl KernelPlugin for MyKernel {
+///     fn force_model_2d(&self, spec: &ForceSpec) -> Box<dyn ForceModel<DVec2>> { spec.build(*self) }
+///     fn force_model_3d(&self, spec: &ForceSpec) -> Box<dyn ForceModel<DVec3>> { spec.build(*self) }
+/// }
+/// ```
+#[typetag::serde(tag = "type")]
+pub trait KernelPlugin: DynKernel {
+    /// The 2D interaction pass with this kernel.
+    fn force_model_2d(&self, spec: &ForceSpec) -> Box<dyn ForceModel<DVec2>>;
+    /// The 3D interaction pass with this kernel.
+    fn force_model_3d(&self, spec: &ForceSpec) -> Box<dyn ForceModel<DVec3>>;
+}

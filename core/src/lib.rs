@@ -1,0 +1,41 @@
+//! # Ressac core
+//!
+//! The core of Ressac, a weakly-compressible SPH (WCSPH) framework for free-surface flow:
+//! the particle store, neighbour search, the plugin traits, the fused interaction pass,
+//! time-step control, scenes and their validation, the simulation loop, gauges and output.
+//!
+//! Physics comes in plugins behind traits:
+//! - [`kernel::Kernel`] (static in the pair loop) and [`kernel::KernelPlugin`] (its name in a
+//!   scene file),
+//! - [`eos::EquationOfState`] (evaluated once per particle, batched),
+//! - [`integrator::Integrator`],
+//! - [`wall::WallPlugin`] / [`wall::WallModel`],
+//! - [`pair_terms::ViscosityTerm`] and [`pair_terms::DiffusionTerm`] (static in the pair loop),
+//!   [`force::ExtraPairPass`] for any other pair physics,
+//! - [`motion::Motion`] and [`gauges::GaugePlugin`].
+//!
+//! Scene files name plugins by their `type` through typetag; a plugin defined in a user's
+//! crate registers itself the same way and is found by name once that crate is linked.
+
+pub mod eos;
+pub mod error;
+pub mod force;
+pub mod gauges;
+pub mod integrator;
+pub mod kernel;
+pub mod motion;
+pub mod neighbours;
+pub mod output;
+pub mod pair_terms;
+pub mod particles;
+pub mod run;
+pub mod scene;
+pub mod simulation;
+pub mod vector;
+pub mod wall;
+
+pub use error::{Error, RunError, SceneError};
+pub use glam::{DVec2, DVec3};
+pub use scene::Scene;
+pub use simulation::Simulation;
+pub use vector::Vector;

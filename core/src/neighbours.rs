@@ -1,0 +1,288 @@
+//! Neighbour search.
+//!
+//! The default is a cell-linked list with particles *sorted by cell*: the grid's cells have
+//! the size of the kernel support (plus a small margin), each set of particles (fluid, then
+//! boundary) is stored in cell order, and the candidates of a particle are the particles of
+//! the 3^d surrounding cells. Because cells are numbered x-fastest, the three cells of a row
+//! hold one contiguous range of particles: a query visits 3 ranges in 2D and 9 in 3D.
+//!
+//! The margin lets a neighbour list built at the start of a step stay exact during the
+//! step's sub-stages, as long as no particle moves more than `margin / 2` within a step.
+//!
+//! A kiddo k-d tree ([`kd_tree_pairs`]) and brute force ([`brute_force_pairs`]) find the same
+//! pairs; they serve as test oracles and for point queries.
+
+use crate::vector::Vector;
+use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use std::ops::Range;
+
+/// A uniform grid of cells over the simulation domain, with the particles of each set (fluid,
+/// boundary) sorted by cell.
+#[derive(Clone, Debug)]
+pub struct CellGrid {
+    origin: [f64; 3],
+    cell_size: f64,
+    inv_cell_size: f64,
+    dims: [usize; 3],
+    dim: usize,
+    /// `fluid_start[c]..fluid_start[c + 1]` are the fluid particles of cell c.
+    fluid_start: Vec<u32>,
+    /// Same for boundary particles (global indices, offset by the fluid count).
+    boundary_start: Vec<u32>,
+    /// Scratch for the counting sort (kept to avoid allocating in a step).
+    next_slot: Vec<u32>,
+}
+
+/// Which particle sets a query visits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ParticleSet {
+    /// Fluid particles only.
+    Fluid,
+    /// Boundary (wall) particles only.
+    Boundary,
+}
+
+impl CellGrid {
+    /// A grid covering the box `[lower, upper]` with cells of at least `cell_size`.
+    pub fn new<V: Vector>(lower: V, upper: V, cell_size: f64) -> Self {
+        let mut origin = [0.0; 3];
+        let mut dims = [1usize; 3];
+        for axis in 0..V::DIM {
+            origin[axis] = lower.component(axis);
+            let extent = upper.component(axis) - lower.component(axis);
+            dims[axis] = ((extent / cell_size).ceil() as usize).max(1);
+        }
+        let cells = dims.iter().product::<usize>();
+        Self {
+            origin,
+            cell_size,
+            inv_cell_size: 1.0 / cell_size,
+            dims,
+            dim: V::DIM,
+            fluid_start: vec![0; cells + 1],
+            boundary_start: vec![0; cells + 1],
+            next_slot: vec![0; cells],
+        }
+    }
+
+    /// Number of cells.
+    pub fn cell_count(&self) -> usize {
+        self.dims.iter().product()
+    }
+
+    /// Edge length of a cell.
+    pub fn cell_size(&self) -> f64 {
+        self.cell_size
+    }
+
+    /// Integer cell coordinates of a point (may lie outside the grid).
+    #[inline(always)]
+    fn coords<V: Vector>(&self, p: V) -> [i64; 3] {
+        let mut c = [0i64; 3];
+        for (axis, ci) in c.iter_mut().enumerate().take(V::DIM) {
+            *ci = ((p.component(axis) - self.origin[axis]) * self.inv_cell_size).floor() as i64;
+        }
+        c
+    }
+
+    /// Linear cell index of a point, or `None` when it lies outside the grid.
+    #[inline]
+    pub fn cell_of<V: Vector>(&self, p: V) -> Option<usize> {
+        let c = self.coords(p);
+        let mut index = 0usize;
+        for axis in (0..self.dim).rev() {
+            if c[axis] < 0 || c[axis] >= self.dims[axis] as i64 {
+                return None;
+            }
+            index = index * self.dims[axis] + c[axis] as usize;
+        }
+        Some(index)
+    }
+
+    /// Computes the counting-sort permutation of `positions` (one particle set) by cell:
+    /// `order[k]` is the index of the particle that goes to slot k. Fills the set's cell
+    /// starts, offset by `offset`. Returns the index of the first particle outside the grid.
+    pub fn sort_set<V: Vector>(
+        &mut self,
+        positions: &[V],
+        set: ParticleSet,
+        offset: usize,
+        cell_scratch: &mut Vec<u32>,
+        order: &mut Vec<u32>,
+    ) -> Result<(), usize> {
+        let cells = self.cell_count();
+        cell_scratch.clear();
+        for (i, p) in positions.iter().enumerate() {
+            match self.cell_of(*p) {
+                Some(c) => cell_scratch.push(c as u32),
+                None => return Err(i),
+            }
+        }
+        let start = match set {
+            ParticleSet::Fluid => &mut self.fluid_start,
+            ParticleSet::Boundary => &mut self.boundary_start,
+        };
+        start.iter_mut().for_each(|s| *s = 0);
+        for &c in cell_scratch.iter() {
+            start[c as usize + 1] += 1;
+        }
+        for c in 0..cells {
+            start[c + 1] += start[c];
+        }
+        order.clear();
+        order.resize(positions.len(), 0);
+        // Stable scatter: particles keep their relative order inside a cell, so the result
+        // does not depend on threads or history beyond the previous order.
+        self.next_slot.copy_from_slice(&start[..cells]);
+        for (i, &c) in cell_scratch.iter().enumerate() {
+            let slot = &mut self.next_slot[c as usize];
+            order[*slot as usize] = i as u32;
+            *slot += 1;
+        }
+        for s in start.iter_mut() {
+            *s += offset as u32;
+        }
+        Ok(())
+    }
+
+    /// Calls `visit(range)` for each contiguous range of candidate neighbours of the point `p`
+    /// in `set` (the particles of the 3^d cells around it).
+    #[inline(always)]
+    pub fn for_each_candidate_range<V: Vector>(
+        &self,
+        p: V,
+        set: ParticleSet,
+        mut visit: impl FnMut(Range<usize>),
+    ) {
+        let start = match set {
+            ParticleSet::Fluid => &self.fluid_start,
+            ParticleSet::Boundary => &self.boundary_start,
+        };
+        let c = self.coords(p);
+        let nx = self.dims[0] as i64;
+        let ny = self.dims[1] as i64;
+        let nz = self.dims[2] as i64;
+        let x0 = (c[0] - 1).clamp(0, nx - 1) as usize;
+        let x1 = (c[0] + 1).clamp(0, nx - 1) as usize;
+        if c[0] + 1 < 0 || c[0] - 1 >= nx {
+            return;
+        }
+        let (z_lo, z_hi) = if self.dim == 3 {
+            (c[2] - 1, c[2] + 1)
+        } else {
+            (0, 0)
+        };
+        for z in z_lo.max(0)..=z_hi.min(nz - 1) {
+            for y in (c[1] - 1).max(0)..=(c[1] + 1).min(ny - 1) {
+                let row = (z as usize * self.dims[1] + y as usize) * self.dims[0];
+                let first = start[row + x0] as usize;
+                let last = start[row + x1 + 1] as usize;
+                if last > first {
+                    visit(first..last);
+                }
+            }
+        }
+    }
+
+    /// Calls `visit(j, x_i − x_j, r²)` for every particle j of `set` within `radius` of `p`.
+    #[inline(always)]
+    pub fn for_each_neighbour<V: Vector>(
+        &self,
+        p: V,
+        positions: &[V],
+        radius_squared: f64,
+        set: ParticleSet,
+        mut visit: impl FnMut(usize, V, f64),
+    ) {
+        self.for_each_candidate_range(p, set, |range| {
+            for j in range {
+                let d = p - positions[j];
+                let r2 = d.norm_squared();
+                if r2 < radius_squared {
+                    visit(j, d, r2);
+                }
+            }
+        });
+    }
+}
+
+/// All unordered pairs `(i, j)`, `i < j`, closer than `radius`, by brute force.
+pub fn brute_force_pairs<V: Vector>(points: &[V], radius: f64) -> Vec<(usize, usize)> {
+    let r2 = radius * radius;
+    let mut pairs = Vec::new();
+    for i in 0..points.len() {
+        for j in i + 1..points.len() {
+            if (points[i] - points[j]).norm_squared() < r2 {
+                pairs.push((i, j));
+            }
+        }
+    }
+    pairs
+}
+
+/// All unordered pairs `(i, j)`, `i < j`, closer than `radius`, with a kiddo k-d tree.
+pub fn kd_tree_pairs<V: Vector, const K: usize>(points: &[V], radius: f64) -> Vec<(usize, usize)> {
+    assert_eq!(
+        K,
+        V::DIM,
+        "k-d tree dimension must match the vector dimension"
+    );
+    let entries: Vec<[f64; K]> = points
+        .iter()
+        .map(|p| std::array::from_fn(|axis| p.component(axis)))
+        .collect();
+    let mut pairs = Vec::new();
+    if entries.is_empty() {
+        return pairs;
+    }
+    let tree = ImmutableKdTree::<f64, K>::new_from_slice(&entries).expect("k-d tree build");
+    let r2 = radius * radius;
+    for (i, q) in entries.iter().enumerate() {
+        let found = tree
+            .query(q)
+            .within::<SquaredEuclidean<f64>>(r2)
+            .unsorted()
+            .execute();
+        for item in found {
+            let j = item.item as usize;
+            // kiddo's radius is inclusive; keep the strict inequality of the SPH support.
+            if j > i && item.distance < r2 {
+                pairs.push((i, j));
+            }
+        }
+    }
+    pairs.sort_unstable();
+    pairs
+}
+
+/// All unordered pairs `(i, j)`, `i < j`, closer than `radius`, with the cell list (all
+/// points treated as fluid).
+pub fn cell_list_pairs<V: Vector>(points: &[V], radius: f64) -> Vec<(usize, usize)> {
+    if points.is_empty() {
+        return Vec::new();
+    }
+    let mut lower = points[0];
+    let mut upper = points[0];
+    for p in points {
+        lower = V::from_fn(|a| lower.component(a).min(p.component(a)));
+        upper = V::from_fn(|a| upper.component(a).max(p.component(a)));
+    }
+    let pad = V::from_fn(|_| radius);
+    let mut grid = CellGrid::new(lower - pad, upper + pad, radius);
+    let (mut cells, mut order) = (Vec::new(), Vec::new());
+    grid.sort_set(points, ParticleSet::Fluid, 0, &mut cells, &mut order)
+        .expect("points inside the padded grid");
+    let sorted: Vec<V> = order.iter().map(|&k| points[k as usize]).collect();
+    let r2 = radius * radius;
+    let mut pairs = Vec::new();
+    for (a, p) in sorted.iter().enumerate() {
+        grid.for_each_neighbour(*p, &sorted, r2, ParticleSet::Fluid, |b, _, _| {
+            let (i, j) = (order[a] as usize, order[b] as usize);
+            if i < j {
+                pairs.push((i, j));
+            }
+        });
+    }
+    pairs.sort_unstable();
+    pairs
+}

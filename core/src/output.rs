@@ -1,0 +1,187 @@
+//! The run folder: `gauges.csv`, `surface_<t>.csv`, `summary.json` and a `.pvd` series of
+//! `.vtp` particle files that ParaView opens (File → Open → `particles.pvd`).
+
+use crate::error::Error;
+use crate::particles::Particles;
+use crate::vector::Vector;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use vtkio::model::{
+    Attribute, Attributes, ByteOrder, DataSet, IOBuffer, PolyDataPiece, Version, VertexNumbers, Vtk,
+};
+
+/// Writer of one run folder.
+pub struct RunFolder {
+    dir: PathBuf,
+    gauges: BufWriter<File>,
+    vtk_entries: Vec<(f64, String)>,
+}
+
+impl RunFolder {
+    /// Creates the folder (and parents) and the gauge file with its header.
+    pub fn create(dir: &Path, columns: &[String]) -> Result<Self, Error> {
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        let path = dir.join("gauges.csv");
+        let file = File::create(&path).map_err(|e| Error::io(&path, e))?;
+        let mut gauges = BufWriter::new(file);
+        let mut header = String::from("t");
+        for c in columns {
+            header.push(',');
+            header.push_str(c);
+        }
+        writeln!(gauges, "{header}").map_err(|e| Error::io(&path, e))?;
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            gauges,
+            vtk_entries: Vec::new(),
+        })
+    }
+
+    /// The folder.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// Appends one gauge row; `None` values are left empty.
+    pub fn gauge_row(&mut self, t: f64, values: &[Option<f64>]) -> Result<(), Error> {
+        let mut line = format!("{t:.6}");
+        for v in values {
+            line.push(',');
+            if let Some(v) = v {
+                line.push_str(&format!("{v:.8e}"));
+            }
+        }
+        writeln!(self.gauges, "{line}").map_err(|e| Error::io(&self.dir.join("gauges.csv"), e))
+    }
+
+    /// Flushes the gauge file (so a stopped run keeps what it measured).
+    pub fn flush(&mut self) -> Result<(), Error> {
+        self.gauges
+            .flush()
+            .map_err(|e| Error::io(&self.dir.join("gauges.csv"), e))
+    }
+
+    /// Writes `surface_<t>.csv` (t with two decimals) with the given points.
+    pub fn surface<V: Vector>(&self, t: f64, points: &[V]) -> Result<(), Error> {
+        let path = self.dir.join(format!("surface_{t:.2}.csv"));
+        let mut text = String::from("x,y\n");
+        for p in points {
+            text.push_str(&format!("{:.6e},{:.6e}\n", p.component(0), p.vertical()));
+        }
+        std::fs::write(&path, text).map_err(|e| Error::io(&path, e))
+    }
+
+    /// Writes `summary.json`.
+    pub fn summary(&self, summary: &serde_json::Value) -> Result<(), Error> {
+        let path = self.dir.join("summary.json");
+        let text = serde_json::to_string_pretty(summary).expect("summary serialises");
+        std::fs::write(&path, text).map_err(|e| Error::io(&path, e))
+    }
+
+    /// Writes one `.vtp` file of the series and rewrites `particles.pvd`.
+    pub fn vtk<V: Vector>(
+        &mut self,
+        t: f64,
+        particles: &Particles<V>,
+        fields: &[String],
+        include_walls: bool,
+    ) -> Result<(), Error> {
+        let name = format!("particles_{:05}.vtp", self.vtk_entries.len());
+        let count = if include_walls {
+            particles.len()
+        } else {
+            particles.fluid_count
+        };
+        let indices: Vec<usize> = (0..count).collect();
+        write_vtp(&self.dir.join(&name), particles, &indices, fields)?;
+        self.vtk_entries.push((t, name));
+        let mut pvd = String::from(
+            "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n",
+        );
+        for (time, file) in &self.vtk_entries {
+            pvd.push_str(&format!(
+                "    <DataSet timestep=\"{time:.6}\" group=\"\" part=\"0\" file=\"{file}\"/>\n"
+            ));
+        }
+        pvd.push_str("  </Collection>\n</VTKFile>\n");
+        let path = self.dir.join("particles.pvd");
+        std::fs::write(&path, pvd).map_err(|e| Error::io(&path, e))
+    }
+}
+
+/// Writes the particles `indices` with the named fields to a `.vtp` file.
+pub fn write_vtp<V: Vector>(
+    path: &Path,
+    particles: &Particles<V>,
+    indices: &[usize],
+    fields: &[String],
+) -> Result<(), Error> {
+    let points: Vec<f64> = indices
+        .iter()
+        .flat_map(|&i| particles.position[i].to_array3())
+        .collect();
+    let mut vertices = Vec::with_capacity(indices.len() * 2);
+    for k in 0..indices.len() as u32 {
+        vertices.push(1);
+        vertices.push(k);
+    }
+    let vector_field = |name: &str, data: &[V]| {
+        Attribute::vectors(name).with_data(IOBuffer::F64(
+            indices.iter().flat_map(|&i| data[i].to_array3()).collect(),
+        ))
+    };
+    let scalar_field = |name: &str, data: &[f64]| {
+        Attribute::scalars(name, 1)
+            .with_data(IOBuffer::F64(indices.iter().map(|&i| data[i]).collect()))
+    };
+    let mut point_data = Vec::new();
+    for field in fields {
+        point_data.push(match field.as_str() {
+            "velocity" => vector_field("velocity", &particles.velocity),
+            "acceleration" => vector_field("acceleration", &particles.acceleration),
+            "pressure" => scalar_field("pressure", &particles.pressure),
+            "density" => scalar_field("density", &particles.density),
+            "mass" => scalar_field("mass", &particles.mass),
+            "id" => Attribute::scalars("id", 1).with_data(IOBuffer::U32(
+                indices.iter().map(|&i| particles.id[i]).collect(),
+            )),
+            "body" => Attribute::scalars("body", 1).with_data(IOBuffer::I32(
+                indices
+                    .iter()
+                    .map(|&i| {
+                        let b = particles.body[i];
+                        if b == crate::particles::FLUID_BODY {
+                            -1
+                        } else {
+                            b as i32
+                        }
+                    })
+                    .collect(),
+            )),
+            _ => continue,
+        });
+    }
+    let piece = PolyDataPiece {
+        points: IOBuffer::F64(points),
+        verts: Some(VertexNumbers::Legacy {
+            num_cells: indices.len() as u32,
+            vertices,
+        }),
+        lines: None,
+        polys: None,
+        strips: None,
+        data: Attributes {
+            point: point_data,
+            cell: Vec::new(),
+        },
+    };
+    let vtk = Vtk {
+        version: Version::Auto,
+        title: "ressac particles".into(),
+        byte_order: ByteOrder::LittleEndian,
+        data: DataSet::inline(piece),
+        file_path: None,
+    };
+    vtk.export(path).map_err(|e| Error::io(path, e))
+}

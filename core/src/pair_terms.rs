@@ -1,0 +1,168 @@
+//! Pair terms of the fused interaction pass: viscosity and density diffusion.
+//!
+//! Each term is a small `Copy` type implementing [`ViscosityTerm`] or [`DiffusionTerm`]; the
+//! pass is monomorphised over the chosen pair, so an absent term ([`NoViscosity`],
+//! [`NoDiffusion`]) costs nothing. The scene picks them with [`ViscosityChoice`] and
+//! [`DiffusionChoice`]. Physics that does not fit these two slots (surface tension, a user's
+//! own viscosity law) is an [`crate::force::ExtraPairPass`] plugin.
+
+use crate::vector::Vector;
+use serde::{Deserialize, Serialize};
+
+/// Everything a pair term may read about the pair (i, j), seen from particle i.
+#[derive(Clone, Copy, Debug)]
+pub struct PairData<V: Vector> {
+    /// x_i − x_j.
+    pub offset: V,
+    /// |x_i − x_j|².
+    pub distance_squared: f64,
+    /// ∇_i W_ij.
+    pub gradient: V,
+    /// v_i − v_j.
+    pub relative_velocity: V,
+    /// ρ_i, ρ_j.
+    pub density_i: f64,
+    /// ρ_j.
+    pub density_j: f64,
+    /// m_j.
+    pub mass_j: f64,
+    /// c_i.
+    pub sound_speed_i: f64,
+    /// c_j.
+    pub sound_speed_j: f64,
+    /// h.
+    pub smoothing_length: f64,
+    /// μ_ij = h v_ij·x_ij / (r² + η²), η² = 0.01 h² (Monaghan 1992).
+    pub mu: f64,
+}
+
+/// A viscous acceleration on particle i from particle j.
+pub trait ViscosityTerm<V: Vector>: Copy + Send + Sync + 'static {
+    /// Contribution to dv_i/dt.
+    fn acceleration(&self, pair: &PairData<V>) -> V;
+}
+
+/// A density-diffusion term added to dρ_i/dt (fluid–fluid pairs only).
+pub trait DiffusionTerm<V: Vector>: Copy + Send + Sync + 'static {
+    /// Contribution to dρ_i/dt.
+    fn density_rate(&self, pair: &PairData<V>) -> f64;
+}
+
+/// No viscosity.
+#[derive(Clone, Copy, Debug)]
+pub struct NoViscosity;
+impl<V: Vector> ViscosityTerm<V> for NoViscosity {
+    #[inline(always)]
+    fn acceleration(&self, _: &PairData<V>) -> V {
+        V::ZERO
+    }
+}
+
+/// Monaghan's artificial viscosity (Monaghan 1992, Annu. Rev. Astron. Astrophys. 30):
+/// `Π_ij = (−α c̄ μ_ij + β μ_ij²) / ρ̄` for approaching pairs, `dv_i/dt += −m_j Π_ij ∇_i W_ij`.
+#[derive(Clone, Copy, Debug)]
+pub struct ArtificialViscosity {
+    /// Linear coefficient α.
+    pub alpha: f64,
+    /// Quadratic coefficient β.
+    pub beta: f64,
+}
+impl<V: Vector> ViscosityTerm<V> for ArtificialViscosity {
+    #[inline(always)]
+    fn acceleration(&self, p: &PairData<V>) -> V {
+        if p.mu >= 0.0 {
+            return V::ZERO;
+        }
+        let c_mean = 0.5 * (p.sound_speed_i + p.sound_speed_j);
+        let rho_mean = 0.5 * (p.density_i + p.density_j);
+        let pi = (-self.alpha * c_mean * p.mu + self.beta * p.mu * p.mu) / rho_mean;
+        p.gradient * (-p.mass_j * pi)
+    }
+}
+
+/// Laminar viscosity in the form of Lo & Shao (2002), after Morris et al. (1997):
+/// `dv_i/dt += m_j 4ν (x_ij·∇_i W_ij) / ((ρ_i + ρ_j)(r² + η²)) v_ij`.
+#[derive(Clone, Copy, Debug)]
+pub struct LaminarViscosity {
+    /// Kinematic viscosity ν, m²/s.
+    pub kinematic_viscosity: f64,
+}
+impl<V: Vector> ViscosityTerm<V> for LaminarViscosity {
+    #[inline(always)]
+    fn acceleration(&self, p: &PairData<V>) -> V {
+        let eta2 = 0.01 * p.smoothing_length * p.smoothing_length;
+        let coef = p.mass_j * 4.0 * self.kinematic_viscosity * p.offset.dot(p.gradient)
+            / ((p.density_i + p.density_j) * (p.distance_squared + eta2));
+        p.relative_velocity * coef
+    }
+}
+
+/// No density diffusion.
+#[derive(Clone, Copy, Debug)]
+pub struct NoDiffusion;
+impl<V: Vector> DiffusionTerm<V> for NoDiffusion {
+    #[inline(always)]
+    fn density_rate(&self, _: &PairData<V>) -> f64 {
+        0.0
+    }
+}
+
+/// δ-SPH density diffusion of Molteni & Colagrossi (2009, Comput. Phys. Commun. 180):
+/// `dρ_i/dt += δ h c0 Σ_j 2 (ρ_j − ρ_i) (x_j − x_i)·∇_i W_ij / (r² + η²) · m_j/ρ_j`,
+/// optionally with the hydrostatic part of ρ_j − ρ_i removed (Fourtakas et al. 2019,
+/// Comput. Fluids 190), which keeps still water in hydrostatic balance.
+#[derive(Clone, Copy, Debug)]
+pub struct DensityDiffusion<V: Vector> {
+    /// δ h c0.
+    pub coefficient: f64,
+    /// ρ0 g / c0² (the hydrostatic density gradient per metre along g), or zero.
+    pub hydrostatic_gradient: V,
+}
+impl<V: Vector> DiffusionTerm<V> for DensityDiffusion<V> {
+    #[inline(always)]
+    fn density_rate(&self, p: &PairData<V>) -> f64 {
+        let eta2 = 0.01 * p.smoothing_length * p.smoothing_length;
+        // ρ_j − ρ_i of a fluid at hydrostatic rest: (ρ0 g / c0²)·(x_j − x_i).
+        let hydrostatic = -self.hydrostatic_gradient.dot(p.offset);
+        let difference = p.density_j - p.density_i - hydrostatic;
+        // (x_j − x_i)·∇_i W_ij = −x_ij·∇_i W_ij (positive for a decreasing kernel).
+        let projection = -p.offset.dot(p.gradient) / (p.distance_squared + eta2);
+        self.coefficient * 2.0 * difference * projection * p.mass_j / p.density_j
+    }
+}
+
+/// The viscosity named in a scene (`[viscosity] type = "Artificial"`).
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(tag = "type", deny_unknown_fields)]
+pub enum ViscosityChoice {
+    /// No viscosity.
+    None,
+    /// Monaghan's artificial viscosity.
+    Artificial {
+        /// α (typical 0.01–0.1).
+        alpha: f64,
+        /// β (usually 0 for free-surface flow).
+        #[serde(default)]
+        beta: f64,
+    },
+    /// Laminar viscosity with the fluid's kinematic viscosity (`physics.kinematic_viscosity`).
+    Laminar,
+}
+
+/// The density diffusion named in a scene (`[density_diffusion] type = "MolteniColagrossi"`).
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(tag = "type", deny_unknown_fields)]
+pub enum DiffusionChoice {
+    /// No density diffusion.
+    None,
+    /// Molteni & Colagrossi (2009).
+    MolteniColagrossi {
+        /// δ (typical 0.1).
+        delta: f64,
+    },
+    /// Molteni & Colagrossi with the hydrostatic correction of Fourtakas et al. (2019).
+    Fourtakas {
+        /// δ (typical 0.1).
+        delta: f64,
+    },
+}

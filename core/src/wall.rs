@@ -1,0 +1,88 @@
+//! The wall-model plugin trait.
+//!
+//! Walls are made of boundary particles. A wall model decides how they act on the fluid:
+//! whether they take part in the SPH sums (dynamic boundary particles, generalised wall
+//! particles), how their pressure and velocity are set before the interaction pass, and
+//! which extra forces they exert (repulsive walls).
+
+use crate::eos::EquationOfState;
+use crate::error::SceneError;
+use crate::neighbours::CellGrid;
+use crate::vector::Vector;
+use glam::{DVec2, DVec3};
+use std::fmt::Debug;
+
+/// What a wall model may read and set before the interaction pass.
+pub struct WallPrepare<'a, V: Vector> {
+    /// The neighbour grid.
+    pub grid: &'a CellGrid,
+    /// Number of fluid particles.
+    pub fluid_count: usize,
+    /// Positions of all particles.
+    pub position: &'a [V],
+    /// Velocities of all particles; boundary entries hold the wall velocity and may be
+    /// replaced (e.g. by an extrapolated no-slip velocity).
+    pub velocity: &'a mut [V],
+    /// Densities (boundary entries may be set).
+    pub density: &'a mut [f64],
+    /// Pressures (boundary entries may be set).
+    pub pressure: &'a mut [f64],
+    /// Masses.
+    pub mass: &'a [f64],
+    /// The equation of state.
+    pub eos: &'a dyn EquationOfState,
+    /// Body acceleration of the fluid (gravity, tank-frame inertia).
+    pub body_acceleration: V,
+    /// Kernel `W(r)`.
+    pub kernel: &'a (dyn Fn(f64) -> f64 + Sync),
+    /// Kernel support radius.
+    pub support_radius: f64,
+}
+
+/// What a wall model may read to add forces after the interaction pass.
+pub struct WallForces<'a, V: Vector> {
+    /// The neighbour grid.
+    pub grid: &'a CellGrid,
+    /// Number of fluid particles.
+    pub fluid_count: usize,
+    /// Positions.
+    pub position: &'a [V],
+    /// Velocities.
+    pub velocity: &'a [V],
+    /// Masses.
+    pub mass: &'a [f64],
+    /// Particle spacing.
+    pub spacing: f64,
+    /// Reference sound speed.
+    pub sound_speed: f64,
+}
+
+/// A wall model at run time.
+pub trait WallModel<V: Vector>: Send + Sync {
+    /// Whether boundary particles take part in the sums of fluid particles.
+    fn boundary_in_sums(&self) -> bool {
+        true
+    }
+    /// Whether boundary particles evolve their density by continuity.
+    fn boundary_density_evolves(&self) -> bool {
+        false
+    }
+    /// Sets boundary pressure, density and velocity before the interaction pass.
+    fn prepare(&self, _context: &mut WallPrepare<V>) {}
+    /// Adds wall forces to the fluid accelerations (`acceleration[..fluid_count]`).
+    fn add_forces(&self, _context: &WallForces<V>, _acceleration: &mut [V]) {}
+}
+
+/// A wall model named in a scene file (`[wall] type = "DynamicBoundary"`).
+#[typetag::serde(tag = "type")]
+pub trait WallPlugin: Debug + Send + Sync {
+    /// The model for 2D runs.
+    fn build_2d(&self) -> Result<Box<dyn WallModel<DVec2>>, SceneError>;
+    /// The model for 3D runs.
+    fn build_3d(&self) -> Result<Box<dyn WallModel<DVec3>>, SceneError> {
+        Err(SceneError::Plugin {
+            plugin: format!("{self:?}"),
+            reason: "not available in 3D".into(),
+        })
+    }
+}

@@ -1,0 +1,140 @@
+//! The `ressac` command line's library: running a scene file (SPH or VOF) into a run folder,
+//! the error metrics against experiment and reference, and the reports.
+
+pub mod metrics;
+
+use ressac_core::scene::parse_document;
+use ressac_core::{Error, Scene, SceneError};
+use serde_json::Value;
+use std::path::Path;
+
+/// Links the plugin crates so their scene names are registered.
+pub fn link_plugins() {
+    ressac_kernels::link();
+    ressac_eos::link();
+    ressac_integrators::link();
+    ressac_boundaries::link();
+}
+
+/// Why `ressac run` failed.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// Bad input or I/O.
+    #[error("{0}")]
+    Input(String),
+    /// The run started and stopped with a diagnosis (its folder holds what was measured).
+    #[error("{0}")]
+    Stopped(String),
+}
+
+impl From<SceneError> for CliError {
+    fn from(e: SceneError) -> Self {
+        CliError::Input(e.to_string())
+    }
+}
+
+impl From<Error> for CliError {
+    fn from(e: Error) -> Self {
+        CliError::Input(e.to_string())
+    }
+}
+
+/// Reads a scene file, applies `key=value` overrides and validates it.
+pub fn load_scene(path: &Path, overrides: &[String]) -> Result<Scene, CliError> {
+    link_plugins();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::Input(format!("scene file {}: {e}", path.display())))?;
+    Ok(Scene::from_toml(&text, overrides)?)
+}
+
+/// Runs a scene file into `out` and returns its summary (with the errors added).
+pub fn run_file(
+    path: &Path,
+    overrides: &[String],
+    out: &Path,
+    progress: &mut (dyn FnMut(f64, f64) + Send),
+) -> Result<Value, CliError> {
+    link_plugins();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::Input(format!("scene file {}: {e}", path.display())))?;
+    let document = parse_document(&text, overrides)?;
+    let method = document
+        .get("method")
+        .and_then(|m| m.as_str())
+        .unwrap_or("sph")
+        .to_string();
+    match method.as_str() {
+        "sph" => {
+            let scene = Scene::from_document(document)?;
+            let outcome =
+                ressac_core::run::run_scene(&scene, out, &mut |p| progress(p.time, p.end_time))?;
+            let mut summary = outcome.summary;
+            let reference = case_reference(&scene);
+            add_errors(&mut summary, out, reference.as_ref())?;
+            if let Some(failure) = outcome.failure {
+                return Err(CliError::Stopped(failure.to_string()));
+            }
+            Ok(summary)
+        }
+        other => Err(CliError::Input(format!(
+            "scene field `method` = \"{other}\": unknown method (known: sph)"
+        ))),
+    }
+}
+
+/// What error metrics need to know about a case.
+#[derive(Clone, Debug)]
+pub struct CaseReference {
+    /// `dam_break`, `sloshing` or `obstacle`.
+    pub case: String,
+    /// Dam-break column width a, m.
+    pub column_width: f64,
+    /// Tank width, m.
+    pub tank_width: f64,
+    /// |g|.
+    pub gravity: f64,
+}
+
+fn case_reference(scene: &Scene) -> Option<CaseReference> {
+    let case = scene.case.clone()?;
+    let column_width = scene.fluid.first().map(|b| b.max[0] - b.min[0])?;
+    Some(CaseReference {
+        case,
+        column_width,
+        tank_width: scene.tank.size[0],
+        gravity: scene.gravity_magnitude(),
+    })
+}
+
+/// Computes the case's errors from `gauges.csv` and writes them into `summary.json`.
+pub fn add_errors(
+    summary: &mut Value,
+    out: &Path,
+    reference: Option<&CaseReference>,
+) -> Result<(), CliError> {
+    let Some(reference) = reference else {
+        return Ok(());
+    };
+    let table = metrics::GaugeTable::read(&out.join("gauges.csv")).map_err(CliError::Input)?;
+    let mut errors = serde_json::Map::new();
+    if reference.case == "dam_break" || reference.case == "obstacle" {
+        let front = table.series("x_front");
+        if let Some(e) = metrics::front_error(
+            &front,
+            reference.column_width,
+            reference.gravity,
+            reference.tank_width,
+        ) {
+            errors.insert("front_rms_raw".into(), e.raw.into());
+            errors.insert("front_rms_shifted".into(), e.shifted.into());
+            errors.insert("front_shift".into(), e.shift.into());
+            errors.insert("front_stations_reached".into(), (e.reached as u64).into());
+            errors.insert("front_stations".into(), (e.stations as u64).into());
+        }
+    }
+    summary["errors"] = Value::Object(errors);
+    let path = out.join("summary.json");
+    std::fs::write(&path, serde_json::to_string_pretty(summary).expect("json"))
+        .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+    Ok(())
+}

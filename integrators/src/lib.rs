@@ -1,0 +1,318 @@
+//! Time integrators for Ressac.
+//!
+//! - [`Symplectic`]: kick-drift-kick leapfrog with the last evaluation reused (first same as
+//!   last): one right-hand-side evaluation per step, second order for forces that depend on
+//!   position only.
+//! - [`PredictorCorrector`]: the midpoint predictor-corrector used by SPH codes since
+//!   Monaghan (1989): predict to t + dt/2 with the derivatives at t, correct with the
+//!   derivatives at the midpoint; two evaluations per step, second order.
+//! - [`RungeKutta2`]: Heun's method (explicit trapezoid); two evaluations, second order.
+//!
+//! All work on flat state slices (`OdeState`), so one implementation serves 2D and 3D.
+
+use ressac_core::integrator::{Integrator, OdeState, OdeSystem};
+use ressac_core::RunError;
+use serde::{Deserialize, Serialize};
+
+/// Forces the linker to keep this crate's plugin registrations.
+pub fn link() {}
+
+/// Kick-drift-kick leapfrog for velocity and position, with a trapezoidal (Heun) update of
+/// density so that it is second order too:
+/// `v½ = v + dt/2 a(t)`, `x' = x + dt v½`, `ρ* = ρ + dt D(t)`; evaluate at `(x', v½, ρ*)`;
+/// `v' = v½ + dt/2 a`, `ρ' = ρ + dt/2 (D(t) + D)`. The derivatives of that evaluation start
+/// the next step, so a step costs one evaluation.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Symplectic {
+    #[serde(skip)]
+    previous_density_rate: Vec<f64>,
+}
+
+#[typetag::serde(name = "Symplectic")]
+impl Integrator for Symplectic {
+    fn evaluations_per_step(&self) -> usize {
+        1
+    }
+    fn order(&self) -> usize {
+        2
+    }
+    fn step(&mut self, system: &mut dyn OdeSystem, t: f64, dt: f64) -> Result<(), RunError> {
+        if !system.derivatives_current() {
+            system.evaluate(t)?;
+        }
+        let half = 0.5 * dt;
+        {
+            let s = system.state();
+            kick(s.velocity, s.acceleration, half);
+            kick(s.position, s.velocity, dt);
+            copy_into(&mut self.previous_density_rate, s.density_rate);
+            kick(s.density, s.density_rate, dt);
+        }
+        system.evaluate(t + dt)?;
+        let s = system.state();
+        kick(s.velocity, s.acceleration, half);
+        for ((rho, new), old) in s
+            .density
+            .iter_mut()
+            .zip(s.density_rate)
+            .zip(&self.previous_density_rate)
+        {
+            *rho += half * (new - old);
+        }
+        Ok(())
+    }
+}
+
+/// `y += dt · rate`, elementwise.
+#[inline]
+fn kick(y: &mut [f64], rate: &[f64], dt: f64) {
+    for (y, r) in y.iter_mut().zip(rate) {
+        *y += dt * r;
+    }
+}
+
+/// The start-of-step state, kept between stages (allocated once, reused).
+#[derive(Clone, Debug, Default)]
+struct Saved {
+    position: Vec<f64>,
+    velocity: Vec<f64>,
+    density: Vec<f64>,
+    acceleration: Vec<f64>,
+    density_rate: Vec<f64>,
+}
+
+impl Saved {
+    fn store(&mut self, s: &OdeState, with_derivatives: bool) {
+        copy_into(&mut self.position, s.position);
+        copy_into(&mut self.velocity, s.velocity);
+        copy_into(&mut self.density, s.density);
+        if with_derivatives {
+            copy_into(&mut self.acceleration, s.acceleration);
+            copy_into(&mut self.density_rate, s.density_rate);
+        }
+    }
+}
+
+fn copy_into(dst: &mut Vec<f64>, src: &[f64]) {
+    dst.clear();
+    dst.extend_from_slice(src);
+}
+
+/// Midpoint predictor-corrector: `y* = yⁿ + dt/2 f(yⁿ)`, `yⁿ⁺¹ = yⁿ + dt f(y*)`.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PredictorCorrector {
+    #[serde(skip)]
+    saved: Saved,
+}
+
+#[typetag::serde(name = "PredictorCorrector")]
+impl Integrator for PredictorCorrector {
+    fn evaluations_per_step(&self) -> usize {
+        2
+    }
+    fn order(&self) -> usize {
+        2
+    }
+    fn step(&mut self, system: &mut dyn OdeSystem, t: f64, dt: f64) -> Result<(), RunError> {
+        system.evaluate(t)?;
+        let half = 0.5 * dt;
+        {
+            let s = system.state();
+            self.saved.store(&s, false);
+            kick(s.position, s.velocity, half);
+            kick(s.velocity, s.acceleration, half);
+            kick(s.density, s.density_rate, half);
+        }
+        system.evaluate(t + half)?;
+        let s = system.state();
+        let saved = &self.saved;
+        for k in 0..s.position.len() {
+            s.position[k] = saved.position[k] + dt * s.velocity[k];
+        }
+        for k in 0..s.velocity.len() {
+            s.velocity[k] = saved.velocity[k] + dt * s.acceleration[k];
+        }
+        for k in 0..s.density.len() {
+            s.density[k] = saved.density[k] + dt * s.density_rate[k];
+        }
+        Ok(())
+    }
+}
+
+/// Heun's method: `k1 = f(yⁿ)`, `k2 = f(yⁿ + dt k1)`, `yⁿ⁺¹ = yⁿ + dt/2 (k1 + k2)`.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RungeKutta2 {
+    #[serde(skip)]
+    saved: Saved,
+}
+
+#[typetag::serde(name = "RungeKutta2")]
+impl Integrator for RungeKutta2 {
+    fn evaluations_per_step(&self) -> usize {
+        2
+    }
+    fn order(&self) -> usize {
+        2
+    }
+    fn step(&mut self, system: &mut dyn OdeSystem, t: f64, dt: f64) -> Result<(), RunError> {
+        system.evaluate(t)?;
+        {
+            let s = system.state();
+            self.saved.store(&s, true);
+            kick(s.position, s.velocity, dt);
+            kick(s.velocity, s.acceleration, dt);
+            kick(s.density, s.density_rate, dt);
+        }
+        system.evaluate(t + dt)?;
+        let s = system.state();
+        let saved = &self.saved;
+        let half = 0.5 * dt;
+        for k in 0..s.position.len() {
+            // The predicted velocity is the position derivative of the second stage.
+            s.position[k] = saved.position[k] + half * (saved.velocity[k] + s.velocity[k]);
+        }
+        for k in 0..s.velocity.len() {
+            s.velocity[k] = saved.velocity[k] + half * (saved.acceleration[k] + s.acceleration[k]);
+        }
+        for k in 0..s.density.len() {
+            s.density[k] = saved.density[k] + half * (saved.density_rate[k] + s.density_rate[k]);
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! Order of accuracy on a system with a known solution: a harmonic oscillator
+    //! `x'' = −ω² x` (position-only force, as the pressure force of SPH) and a decaying density
+    //! `ρ' = −k (ρ − 1)`.
+    use super::*;
+
+    struct Oscillator {
+        position: Vec<f64>,
+        velocity: Vec<f64>,
+        density: Vec<f64>,
+        acceleration: Vec<f64>,
+        density_rate: Vec<f64>,
+        current: bool,
+        evaluations: usize,
+    }
+
+    const OMEGA: f64 = 2.0;
+    const DECAY: f64 = 1.5;
+
+    impl Oscillator {
+        fn new() -> Self {
+            Self {
+                position: vec![1.0, 0.0],
+                velocity: vec![0.0, OMEGA],
+                density: vec![2.0],
+                acceleration: vec![0.0; 2],
+                density_rate: vec![0.0],
+                current: false,
+                evaluations: 0,
+            }
+        }
+    }
+
+    impl OdeSystem for Oscillator {
+        fn state(&mut self) -> OdeState<'_> {
+            OdeState {
+                position: &mut self.position,
+                velocity: &mut self.velocity,
+                density: &mut self.density,
+                acceleration: &self.acceleration,
+                density_rate: &self.density_rate,
+            }
+        }
+        fn evaluate(&mut self, _t: f64) -> Result<(), RunError> {
+            for k in 0..2 {
+                self.acceleration[k] = -OMEGA * OMEGA * self.position[k];
+            }
+            self.density_rate[0] = -DECAY * (self.density[0] - 1.0);
+            self.current = true;
+            self.evaluations += 1;
+            Ok(())
+        }
+        fn derivatives_current(&self) -> bool {
+            self.current
+        }
+    }
+
+    /// Error at t = 2 against the exact solution, and evaluations used.
+    fn error(integrator: &mut dyn Integrator, steps: usize) -> (f64, usize) {
+        let mut system = Oscillator::new();
+        let end = 2.0;
+        let dt = end / steps as f64;
+        for k in 0..steps {
+            integrator.step(&mut system, k as f64 * dt, dt).unwrap();
+        }
+        let exact_x = [(OMEGA * end).cos(), (OMEGA * end).sin()];
+        let exact_rho = 1.0 + (-DECAY * end).exp();
+        let e = (system.position[0] - exact_x[0])
+            .abs()
+            .max((system.position[1] - exact_x[1]).abs())
+            .max((system.density[0] - exact_rho).abs());
+        (e, system.evaluations)
+    }
+
+    fn observed_order(make: impl Fn() -> Box<dyn Integrator>) -> f64 {
+        let (e1, _) = error(&mut *make(), 100);
+        let (e2, _) = error(&mut *make(), 200);
+        (e1 / e2).log2()
+    }
+
+    #[test]
+    fn symplectic_is_second_order_with_one_evaluation_per_step() {
+        let order = observed_order(|| Box::new(Symplectic::default()));
+        assert!((order - 2.0).abs() < 0.15, "observed order {order}");
+        let (_, evaluations) = error(&mut Symplectic::default(), 100);
+        assert_eq!(evaluations, 101, "one per step plus the initial one");
+    }
+
+    #[test]
+    fn predictor_corrector_is_second_order() {
+        let order = observed_order(|| Box::new(PredictorCorrector::default()));
+        assert!((order - 2.0).abs() < 0.15, "observed order {order}");
+        let (_, evaluations) = error(&mut PredictorCorrector::default(), 100);
+        assert_eq!(evaluations, 200);
+    }
+
+    #[test]
+    fn runge_kutta2_is_second_order() {
+        let order = observed_order(|| Box::new(RungeKutta2::default()));
+        assert!((order - 2.0).abs() < 0.15, "observed order {order}");
+    }
+
+    #[test]
+    fn a_first_order_scheme_would_be_caught() {
+        // Symplectic Euler (kick then drift, no half steps) is first order in ρ: the order
+        // measurement above must be able to tell.
+        struct Euler;
+        impl std::fmt::Debug for Euler {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("Euler")
+            }
+        }
+        let mut errs = Vec::new();
+        for steps in [100, 200] {
+            let mut system = Oscillator::new();
+            let dt = 2.0 / steps as f64;
+            for _ in 0..steps {
+                system.evaluate(0.0).unwrap();
+                let s = system.state();
+                kick(s.velocity, s.acceleration, dt);
+                kick(s.density, s.density_rate, dt);
+                kick(s.position, s.velocity, dt);
+            }
+            let exact_rho = 1.0 + (-DECAY * 2.0_f64).exp();
+            errs.push((system.density[0] - exact_rho).abs());
+        }
+        let order = (errs[0] / errs[1]).log2();
+        assert!((order - 1.0).abs() < 0.15, "Euler order {order}");
+        let _ = Euler;
+    }
+}
