@@ -43,6 +43,7 @@ fn dam_break_conserves_mass_and_bounds() {
     }
     let m1 = sim.water_mass();
     let rel = ((m1 - m0) / m0).abs();
+    println!("dam break 32x32 to 1 s: mass error {rel:.2e}, worst bound violation {worst:.1e}, front at the right wall at t = {t_wall:?}");
     assert!(worst <= 1e-6, "volume fraction left [0, 1] by {worst:e}");
     assert!(rel < 1e-3, "mass error {rel:e}");
     // Martin & Moyce: Z = 4 at T = t sqrt(2g/a) ~ 3.2-3.5, i.e. t ~ 0.28-0.30 s; coarse
@@ -70,6 +71,7 @@ fn still_water_stays_still() {
     let (worst, _, _) = run_checked(&mut sim, 1.0);
     assert!(worst <= 1e-6);
     let vmax = sim.max_speed();
+    println!("still water after 1 s: largest face speed {vmax:.3e} m/s");
     assert!(vmax < 1e-3, "still water moves at {vmax} m/s");
     // Floor cell centre: p relative to the pinned top-left air cell.
     let g = &sim.grid;
@@ -132,6 +134,7 @@ fn first_sloshing_mode_frequency() {
     let k = std::f64::consts::PI / l;
     let f_th = (9.81 * k * (k * h).tanh()).sqrt() / (2.0 * std::f64::consts::PI);
     let f = 1.0 / period;
+    println!("first sloshing mode: {f:.4} Hz measured, {f_th:.4} Hz linear theory");
     assert!(
         (f - f_th).abs() / f_th < 0.04,
         "sloshing frequency {f} Hz, theory {f_th} Hz"
