@@ -171,3 +171,88 @@ fn forced_sloshing_grows() {
     );
     assert!(sim.c.iter().all(|&c| (-1e-6..=1.0 + 1e-6).contains(&c)));
 }
+
+/// A single-fluid box (water everywhere, no gravity) with free-slip walls holds the
+/// Taylor-Green vortex u = U sin(kx) cos(ky), v = −U cos(kx) sin(ky), k = π/L, exactly: its
+/// kinetic energy decays as exp(−4 ν k² t). No-slip walls add wall shear and must decay it
+/// faster.
+#[test]
+fn taylor_green_decay_and_wall_conditions() {
+    let decay = |walls: &str| -> f64 {
+        let extra = format!(
+            "nx = 32\nny = 32\nend_time = 0.2\n[tank]\nwidth = 0.1\nheight = 0.1\nwalls = \"{walls}\"\n\
+             [fluids]\ngravity = 0.0\nwater_kinematic_viscosity = 1e-3"
+        );
+        let mut scene = common::scene("vof_dam_break.toml", &extra);
+        scene.water = vec![ressac_vof::Rect {
+            x_min: 0.0,
+            x_max: 0.1,
+            y_min: 0.0,
+            y_max: 0.1,
+        }];
+        let mut sim = Simulation::new(&scene).unwrap();
+        let g = sim.grid.clone();
+        let (k, amp) = (std::f64::consts::PI / 0.1, 0.01);
+        for j in 0..g.ny {
+            for i in 1..g.nx {
+                let (x, y) = (i as f64 * g.dx, (j as f64 + 0.5) * g.dy);
+                sim.u[g.u(i, j)] = amp * (k * x).sin() * (k * y).cos();
+            }
+        }
+        for j in 1..g.ny {
+            for i in 0..g.nx {
+                let (x, y) = ((i as f64 + 0.5) * g.dx, j as f64 * g.dy);
+                sim.v[g.v(i, j)] = -amp * (k * x).cos() * (k * y).sin();
+            }
+        }
+        // One tiny step projects the sampled field; measure from there.
+        sim.step(1e-9).unwrap();
+        let (e0, t0) = (sim.kinetic_energy(), sim.t);
+        while sim.t < 0.2 - 1e-12 {
+            let dt = sim.stable_dt().min(0.2 - sim.t);
+            sim.step(dt).unwrap();
+        }
+        let rate = -(sim.kinetic_energy() / e0).ln() / (sim.t - t0);
+        let exact = 4.0 * 1e-3 * k * k;
+        println!(
+            "Taylor-Green, {walls}: energy decay rate {rate:.4} 1/s (free-slip exact {exact:.4})"
+        );
+        rate / exact
+    };
+    let free = decay("free_slip");
+    assert!(
+        (free - 1.0).abs() < 0.03,
+        "free-slip decay rate off by {:.1} %",
+        (free - 1.0) * 100.0
+    );
+    let no = decay("no_slip");
+    assert!(
+        no > 1.1 * free,
+        "no-slip walls do not add dissipation: {no} vs {free}"
+    );
+}
+
+/// With an open top (p = 0 outlet) the still water stays still and no water leaves.
+#[test]
+fn open_top_still_water() {
+    let mut scene = common::scene(
+        "vof_sloshing.toml",
+        "nx = 40\nny = 20\nend_time = 1.0\n[tank]\ntop = \"open\"",
+    );
+    scene.motion = None;
+    let mut sim = Simulation::new(&scene).unwrap();
+    let m0 = sim.water_mass();
+    run_checked(&mut sim, 1.0);
+    let vmax = sim.max_speed();
+    println!("open top still water after 1 s: largest face speed {vmax:.3e} m/s");
+    assert!(vmax < 1e-3, "still water moves at {vmax} m/s");
+    assert!(((sim.water_mass() - m0) / m0).abs() < 1e-9);
+    // The floor pressure is hydrostatic with p = 0 in the ghost cell above the outlet.
+    let g = &sim.grid;
+    let expected = 1000.0 * 9.81 * (0.12 - 0.5 * g.dy) + 1.2 * 9.81 * (0.2 + 0.5 * g.dy - 0.12);
+    let p = sim.p[g.c(3, 0)];
+    assert!(
+        (p - expected).abs() < 0.01 * expected,
+        "floor pressure {p} vs {expected}"
+    );
+}
