@@ -43,7 +43,8 @@
 //! predictor-corrector for boundedness is replaced by the small explicit Courant number
 //! (0.1, as in the paper) and the counted clipping.
 //!
-//! [`Upwind`] (donor cell) is the second, diffusive scheme behind the same trait.
+//! [`Upwind`] (donor cell) is a diffusive scheme behind the same [`FaceScheme`] trait; the
+//! geometric [`crate::plic::Plic`] implements the sweep-level [`VolumeFractionScheme`] trait.
 
 use crate::grid::Grid;
 
@@ -134,6 +135,15 @@ impl AdvectWork {
     }
 }
 
+impl AdvectWork {
+    /// Sets the Courant number and flux of face `f` for the current sweep.
+    #[inline]
+    pub(crate) fn set(&mut self, f: usize, co: f64, flux: f64) {
+        self.co[f] = co;
+        self.flux[f] = flux;
+    }
+}
+
 /// Central-difference gradient of `c` in each fluid cell (one-sided beside walls and solids).
 fn gradient(grid: &Grid, c: &[f64], gx: &mut [f64], gy: &mut [f64]) {
     let (nx, ny) = (grid.nx as isize, grid.ny as isize);
@@ -166,6 +176,50 @@ fn cos2(gn: f64, gt: f64) -> f64 {
     }
 }
 
+/// A conservative volume fraction transport: fills, for one direction sweep, the signed face
+/// Courant numbers `w.co` and the face volume fluxes `w.flux` (in cell volumes) from `c` and
+/// the face velocities `vel` of that direction (`u` when `x_dir`, else `v`).
+pub trait VolumeFractionScheme {
+    /// Name written in `summary.json`.
+    fn name(&self) -> &'static str;
+    /// Computes the fluxes of one sweep.
+    fn fluxes(&self, grid: &Grid, c: &[f64], vel: &[f64], dt: f64, x_dir: bool, w: &mut AdvectWork);
+}
+
+impl VolumeFractionScheme for Cicsam {
+    fn name(&self) -> &'static str {
+        FaceScheme::name(self)
+    }
+    fn fluxes(
+        &self,
+        grid: &Grid,
+        c: &[f64],
+        vel: &[f64],
+        dt: f64,
+        x_dir: bool,
+        w: &mut AdvectWork,
+    ) {
+        algebraic_fluxes(self, grid, c, vel, dt, x_dir, w);
+    }
+}
+
+impl VolumeFractionScheme for Upwind {
+    fn name(&self) -> &'static str {
+        FaceScheme::name(self)
+    }
+    fn fluxes(
+        &self,
+        grid: &Grid,
+        c: &[f64],
+        vel: &[f64],
+        dt: f64,
+        x_dir: bool,
+        w: &mut AdvectWork,
+    ) {
+        algebraic_fluxes(self, grid, c, vel, dt, x_dir, w);
+    }
+}
+
 /// Advances `c` by one step `dt` in the face velocity field `(u, v)` (assumed discretely
 /// divergence-free). `odd` selects the sweep order. Returns the clipping of this step.
 #[allow(clippy::too_many_arguments)]
@@ -175,7 +229,7 @@ pub fn advect(
     u: &[f64],
     v: &[f64],
     dt: f64,
-    scheme: &dyn FaceScheme,
+    scheme: &dyn VolumeFractionScheme,
     odd: bool,
     work: &mut AdvectWork,
 ) -> ClipStats {
@@ -185,11 +239,20 @@ pub fn advect(
     let mut stats = ClipStats::default();
     for sweep in 0..2 {
         let x_dir = (sweep == 0) != odd;
-        gradient(grid, c, &mut work.gx, &mut work.gy);
-        if x_dir {
-            sweep_x(grid, c, u, dt, scheme, work);
-        } else {
-            sweep_y(grid, c, v, dt, scheme, work);
+        scheme.fluxes(grid, c, if x_dir { u } else { v }, dt, x_dir, work);
+        for j in 0..grid.ny {
+            for i in 0..grid.nx {
+                let k = grid.c(i, j);
+                if grid.solid[k] {
+                    continue;
+                }
+                let (f0, f1) = if x_dir {
+                    (grid.u(i, j), grid.u(i + 1, j))
+                } else {
+                    (grid.v(i, j), grid.v(i, j + 1))
+                };
+                c[k] += -(work.flux[f1] - work.flux[f0]) + work.cc[k] * (work.co[f1] - work.co[f0]);
+            }
         }
         for (k, ck) in c.iter_mut().enumerate() {
             if grid.solid[k] {
@@ -211,9 +274,27 @@ pub fn advect(
     stats
 }
 
+/// Fluxes of a [`FaceScheme`] (donor/acceptor face values) for one sweep.
+fn algebraic_fluxes(
+    scheme: &dyn FaceScheme,
+    grid: &Grid,
+    c: &[f64],
+    vel: &[f64],
+    dt: f64,
+    x_dir: bool,
+    w: &mut AdvectWork,
+) {
+    gradient(grid, c, &mut w.gx, &mut w.gy);
+    if x_dir {
+        sweep_x(grid, c, vel, dt, scheme, w);
+    } else {
+        sweep_y(grid, c, vel, dt, scheme, w);
+    }
+}
+
 fn sweep_x(
     grid: &Grid,
-    c: &mut [f64],
+    c: &[f64],
     u: &[f64],
     dt: f64,
     scheme: &dyn FaceScheme,
@@ -249,21 +330,11 @@ fn sweep_x(
             w.flux[f] = un * r * cf;
         }
     }
-    for j in 0..ny {
-        for i in 0..nx {
-            let k = grid.c(i, j);
-            if grid.solid[k] {
-                continue;
-            }
-            let (fw, fe) = (grid.u(i, j), grid.u(i + 1, j));
-            c[k] += -(w.flux[fe] - w.flux[fw]) + w.cc[k] * (w.co[fe] - w.co[fw]);
-        }
-    }
 }
 
 fn sweep_y(
     grid: &Grid,
-    c: &mut [f64],
+    c: &[f64],
     v: &[f64],
     dt: f64,
     scheme: &dyn FaceScheme,
@@ -308,16 +379,6 @@ fn sweep_y(
             let gyf = 0.5 * (w.gy[kd] + w.gy[ka]);
             let cf = scheme.face_value(cu, c[kd], c[ka], co_d, cos2(gyf, gxf));
             w.flux[f] = vn * r * cf;
-        }
-    }
-    for j in 0..ny {
-        for i in 0..nx {
-            let k = grid.c(i, j);
-            if grid.solid[k] {
-                continue;
-            }
-            let (fs, fn_) = (grid.v(i, j), grid.v(i, j + 1));
-            c[k] += -(w.flux[fn_] - w.flux[fs]) + w.cc[k] * (w.co[fn_] - w.co[fs]);
         }
     }
 }

@@ -37,7 +37,8 @@
 //! ## Modules
 //! * [`scene`]: the scene file and its validation;
 //! * [`grid`]: the MAC grid and solid cells;
-//! * [`advect`]: CICSAM / upwind volume fraction transport;
+//! * [`advect`]: CICSAM / upwind volume fraction transport, the split sweeps;
+//! * [`plic`]: the geometric (PLIC) alternative;
 //! * [`momentum`]: the predictor;
 //! * [`pressure`]: the Poisson equation and the MIC(0)-preconditioned CG;
 //! * [`gauges`]: every measurement, defined exactly;
@@ -54,6 +55,7 @@ pub mod gauges;
 pub mod grid;
 pub mod momentum;
 pub mod output;
+pub mod plic;
 pub mod pressure;
 pub mod scene;
 mod sim;

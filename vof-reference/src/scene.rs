@@ -90,6 +90,8 @@ pub enum AdvectionScheme {
     Cicsam,
     /// First-order donor-cell upwind (diffusive; for comparison only).
     Upwind,
+    /// Geometric PLIC (Youngs normal, exact strip fluxes).
+    Plic,
 }
 
 /// The tank geometry and wall conditions.

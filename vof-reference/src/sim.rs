@@ -6,11 +6,12 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::advect::{advect, AdvectWork, Cicsam, FaceScheme, Upwind};
+use crate::advect::{advect, AdvectWork, Cicsam, Upwind, VolumeFractionScheme};
 use crate::gauges::{self, AirPocket};
 use crate::grid::Grid;
 use crate::momentum::{Predictor, Walls};
 use crate::output::{self, Csv};
+use crate::plic::Plic;
 use crate::pressure::{PressureSolver, SolveStats};
 use crate::scene::{AdvectionScheme, Case, Motion, Top, VofScene, WallCondition};
 use crate::VofError;
@@ -61,7 +62,7 @@ pub struct Simulation {
     phi: Vec<f64>,
     solver: PressureSolver,
     work: AdvectWork,
-    scheme: Box<dyn FaceScheme>,
+    scheme: Box<dyn VolumeFractionScheme>,
     walls: Walls,
     scene: VofScene,
     nu_max: f64,
@@ -100,11 +101,12 @@ impl Simulation {
                 c[k] = f.min(1.0);
             }
         }
-        let scheme: Box<dyn FaceScheme> = match scene.advection {
+        let scheme: Box<dyn VolumeFractionScheme> = match scene.advection {
             AdvectionScheme::Cicsam => Box::new(Cicsam {
                 k_gamma: scene.k_gamma,
             }),
             AdvectionScheme::Upwind => Box::new(Upwind),
+            AdvectionScheme::Plic => Box::new(Plic),
         };
         let fl = scene.fluids;
         let nu_max = fl

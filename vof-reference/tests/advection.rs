@@ -1,7 +1,8 @@
 //! Volume fraction transport in prescribed velocity fields.
 
-use ressac_vof::advect::{advect, AdvectWork, Cicsam, FaceScheme, Upwind};
+use ressac_vof::advect::{advect, AdvectWork, Cicsam, Upwind, VolumeFractionScheme};
 use ressac_vof::grid::Grid;
+use ressac_vof::plic::{self, Plic};
 
 /// Face velocities of the Rider-Kothe single vortex at time t,
 /// ψ = sin²(πx) sin²(πy) cos(πt/T)/π on the unit square, from ψ at the cell corners so that
@@ -50,7 +51,7 @@ fn disc(g: &Grid, x0: f64, y0: f64, r: f64) -> Vec<f64> {
 /// Carries a disc through the reversing vortex (period T) and returns the L1 shape error
 /// Σ|c − c₀| dx dy relative to the disc area, the relative volume change, and the largest
 /// bound violation.
-fn vortex_error(n: usize, scheme: &dyn FaceScheme, period: f64) -> (f64, f64, f64) {
+fn vortex_error(n: usize, scheme: &dyn VolumeFractionScheme, period: f64) -> (f64, f64, f64) {
     let g = Grid::new(n, n, 1.0, 1.0, false);
     let c0 = disc(&g, 0.5, 0.75, 0.15);
     let mut c = c0.clone();
@@ -138,4 +139,41 @@ fn translated_square_stays_sharp() {
         .filter(|&i| c[g.c(i, j)] > 0.01 && c[g.c(i, j)] < 0.99)
         .count();
     assert!(mixed <= 6, "interface smeared over {mixed} cells");
+}
+
+/// The same vortex with the geometric PLIC scheme: bounded, conservative, converging, and
+/// at least as accurate as CICSAM on the 64² grid.
+#[test]
+fn vortex_disc_plic() {
+    let mut errs = Vec::new();
+    for n in [32, 64, 128] {
+        let (e, vol, worst) = vortex_error(n, &Plic, 2.0);
+        println!("PLIC single vortex T = 2, {n}x{n}: L1 shape error / area = {e:.4}, volume change {vol:.2e}");
+        assert!(vol.abs() < 1e-10 && worst <= 1e-6);
+        errs.push(e);
+    }
+    assert!(
+        errs[1] < 0.8 * errs[0] && errs[2] < 0.8 * errs[1],
+        "shape error does not decrease: {errs:?}"
+    );
+    let (ec, _, _) = vortex_error(64, &Cicsam { k_gamma: 1.0 }, 2.0);
+    assert!(errs[1] <= ec, "PLIC {} worse than CICSAM {ec}", errs[1]);
+}
+
+/// The PLIC line constant inverts the area formula for normals in every quadrant.
+#[test]
+fn plic_area_inverse() {
+    for k in 0..72 {
+        let th = k as f64 * 5.0_f64.to_radians() + 0.01;
+        let (a, b) = (th.cos(), th.sin());
+        for q in 1..20 {
+            let c = q as f64 / 20.0;
+            let beta = plic::line_constant(a, b, c);
+            let back = plic::area(a, b, beta);
+            assert!((back - c).abs() < 1e-12, "theta {th}, c {c}: area {back}");
+        }
+    }
+    // A horizontal interface at height 0.3: water below.
+    assert!((plic::area(0.0, 1.0, 0.3) - 0.3).abs() < 1e-15);
+    assert!((plic::area(0.0, -1.0, -0.3) - 0.7).abs() < 1e-15);
 }
