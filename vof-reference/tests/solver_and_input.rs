@@ -220,3 +220,50 @@ fn run_folder_schema() {
     assert!(sum.air_pocket.is_some() && dir.join("air_pocket.csv").exists());
     assert_eq!(sum.resolution.solid_cells, 2);
 }
+
+/// The gauges on synthetic fields: wall heights, the floor front, the roof contact and a
+/// trapped bubble found by the flood fill.
+#[test]
+fn gauges_on_synthetic_fields() {
+    use ressac_vof::gauges::{self, Front};
+    let g = Grid::new(20, 10, 1.0, 0.5, false); // dx = dy = 0.05
+    let mut c = vec![0.0; g.cells()];
+    // Water up to y = 0.2 for x < 0.6 (12 columns), with a 2 x 2 air bubble inside it.
+    for j in 0..4 {
+        for i in 0..12 {
+            c[g.c(i, j)] = 1.0;
+        }
+    }
+    c[g.c(5, 1)] = 0.0;
+    c[g.c(6, 1)] = 0.0;
+    c[g.c(5, 2)] = 0.0;
+    c[g.c(6, 2)] = 0.0;
+    // Half-full cells on top of the left column: the interface at y = 0.2 + 0.025.
+    c[g.c(0, 4)] = 0.5;
+    let h = gauges::column_height(&g, &c, 0).unwrap();
+    assert!((h - 0.225).abs() < 1e-12, "{h}");
+    assert_eq!(gauges::column_height(&g, &c, 19), None);
+    match gauges::floor_front(&g, &c) {
+        Front::At(x) => assert!((x - 0.6).abs() < 1e-12, "{x}"),
+        f => panic!("{f:?}"),
+    }
+    assert!(!gauges::roof_contact(&g, &c));
+    let p: Vec<f64> = (0..g.cells())
+        .map(|k| if k / g.nx < 4 { 100.0 } else { 0.0 })
+        .collect();
+    let mut labels = Vec::new();
+    let a = gauges::air_pockets(&g, &c, &p, 0.0, &mut labels);
+    assert_eq!(a.regions, 1);
+    assert!((a.area - 4.0 * 0.05 * 0.05).abs() < 1e-12, "{}", a.area);
+    assert!((a.mean_pressure - 100.0).abs() < 1e-9);
+    // Water in the last floor cell: the front has reached the wall.
+    for i in 12..20 {
+        c[g.c(i, 0)] = 1.0;
+    }
+    assert_eq!(gauges::floor_front(&g, &c), Front::AtRightWall);
+    // The c = 0.5 contour of the flat part lies at y = 0.2 (between centres 0.175 and 0.225).
+    let pts = gauges::surface_points(&g, &c);
+    assert!(pts
+        .iter()
+        .any(|&(x, y)| (x - 0.425).abs() < 1e-12 && (y - 0.2).abs() < 1e-12));
+}
