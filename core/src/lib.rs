@@ -31,6 +31,7 @@ pub mod particles;
 pub mod run;
 pub mod scene;
 pub mod simulation;
+pub mod testing;
 pub mod vector;
 pub mod wall;
 

@@ -164,7 +164,7 @@ impl CellGrid {
         let nz = self.dims[2] as i64;
         let x0 = (c[0] - 1).clamp(0, nx - 1) as usize;
         let x1 = (c[0] + 1).clamp(0, nx - 1) as usize;
-        if c[0] + 1 < 0 || c[0] - 1 >= nx {
+        if c[0] < -1 || c[0] > nx {
             return;
         }
         let (z_lo, z_hi) = if self.dim == 3 {

@@ -167,7 +167,7 @@ mod tests {
 
     #[test]
     fn a_front_that_follows_the_data_has_zero_error_and_a_shifted_one_only_shift() {
-        let (a, g) = (0.146, 9.81);
+        let (a, g): (f64, f64) = (0.146, 9.81);
         let scale = (2.0 * g / a).sqrt();
         // A piecewise-linear front through the Martin & Moyce points, sampled finely.
         let mut pts = vec![(0.0, 1.0)];

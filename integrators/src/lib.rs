@@ -291,12 +291,6 @@ mod tests {
     fn a_first_order_scheme_would_be_caught() {
         // Symplectic Euler (kick then drift, no half steps) is first order in ρ: the order
         // measurement above must be able to tell.
-        struct Euler;
-        impl std::fmt::Debug for Euler {
-            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-                f.write_str("Euler")
-            }
-        }
         let mut errs = Vec::new();
         for steps in [100, 200] {
             let mut system = Oscillator::new();
@@ -313,6 +307,5 @@ mod tests {
         }
         let order = (errs[0] / errs[1]).log2();
         assert!((order - 1.0).abs() < 0.15, "Euler order {order}");
-        let _ = Euler;
     }
 }

@@ -60,7 +60,7 @@ impl Kernel for CubicSpline {
 
 /// The Wendland C2 kernel (Wendland 1995), in the scaling with support 2h:
 /// `f(q) = (1 − q/2)⁴ (2q + 1)` for `q < 2`. Normalisation: 7/(4π) (2D), 21/(16π) (3D); in 1D
-/// the same polynomial is normalised by 5/8 (the 1D Wendland C2 is a different polynomial;
+/// the same polynomial is normalised by 3/4 (the 1D Wendland C2 is a different polynomial;
 /// this kernel is meant for 2D and 3D).
 #[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -93,8 +93,8 @@ impl Kernel for WendlandC2 {
     }
     fn normalisation(&self, dim: usize) -> f64 {
         match dim {
-            // ∫_{-2}^{2} (1 − |q|/2)⁴ (2|q| + 1) dq = 8/5.
-            1 => 5.0 / 8.0,
+            // ∫_{-2}^{2} (1 − |q|/2)⁴ (2|q| + 1) dq = 4/3.
+            1 => 0.75,
             2 => 7.0 / (4.0 * PI),
             _ => 21.0 / (16.0 * PI),
         }

@@ -1,0 +1,271 @@
+//! Bad input: malformed scene files and command-line values get a one-line error that names
+//! the field and the value, before any computation, and never a panic.
+
+mod common;
+
+use common::*;
+use ressac_core::Scene;
+use ressac_examples::link_plugins;
+
+/// (what is wrong, scene text, overrides, words the message must contain)
+fn cases() -> Vec<(&'static str, String, Vec<String>, Vec<&'static str>)> {
+    let base = still_water_2d(0.008, 1.0, "DynamicBoundary");
+    let edit = |from: &str, to: &str| {
+        assert!(base.contains(from), "test scene lacks {from}");
+        base.replacen(from, to, 1)
+    };
+    let set = |s: &str| vec![s.to_string()];
+    vec![
+        (
+            "unknown kernel",
+            edit("type = \"CubicSpline\"", "type = \"CubicSplien\""),
+            vec![],
+            vec!["CubicSplien", "CubicSpline", "WendlandC2"],
+        ),
+        (
+            "unknown EOS",
+            edit("type = \"Tait\"", "type = \"Tiat\""),
+            vec![],
+            vec!["Tiat", "Tait"],
+        ),
+        (
+            "unknown integrator",
+            edit("type = \"PredictorCorrector\"", "type = \"Leapfrogg\""),
+            vec![],
+            vec!["Leapfrogg", "Symplectic"],
+        ),
+        (
+            "unknown wall model",
+            edit("type = \"DynamicBoundary\"", "type = \"Magic\""),
+            vec![],
+            vec!["Magic", "DynamicBoundary"],
+        ),
+        (
+            "negative spacing",
+            base.clone(),
+            set("resolution.spacing=-0.01"),
+            vec!["resolution.spacing", "-0.01"],
+        ),
+        (
+            "zero spacing",
+            base.clone(),
+            set("resolution.spacing=0"),
+            vec!["resolution.spacing", "0"],
+        ),
+        (
+            "NaN spacing",
+            base.clone(),
+            set("resolution.spacing=nan"),
+            vec!["resolution.spacing", "NaN"],
+        ),
+        (
+            "spacing as text",
+            base.clone(),
+            set("resolution.spacing=\"fine\""),
+            vec!["spacing", "fine"],
+        ),
+        (
+            "missing spacing",
+            edit("spacing = 0.008\n", ""),
+            vec![],
+            vec!["spacing", "missing"],
+        ),
+        (
+            "missing kernel",
+            edit("[kernel]\ntype = \"CubicSpline\"\n", ""),
+            vec![],
+            vec!["kernel", "missing"],
+        ),
+        (
+            "water outside the tank",
+            edit("max = [0.4, 0.12]", "max = [0.5, 0.12]"),
+            vec![],
+            vec!["fluid[0]", "0.5", "outside the tank"],
+        ),
+        (
+            "water below the floor",
+            edit("min = [0.0, 0.0]", "min = [0.0, -0.05]"),
+            vec![],
+            vec!["fluid[0]", "-0.05"],
+        ),
+        (
+            "inverted water block",
+            edit("max = [0.4, 0.12]", "max = [0.4, -0.12]"),
+            vec![],
+            vec!["fluid[0].max", "-0.12"],
+        ),
+        (
+            "obstacle in the water",
+            format!("{base}\n[[obstacles]]\nmin = [0.1, 0.0]\nmax = [0.15, 0.05]\n"),
+            vec![],
+            vec!["obstacles[0]", "overlaps"],
+        ),
+        (
+            "overlapping water blocks",
+            format!("{base}\n[[fluid]]\nmin = [0.1, 0.0]\nmax = [0.2, 0.1]\n"),
+            vec![],
+            vec!["fluid[1]", "overlaps"],
+        ),
+        (
+            "absurd fixed time step",
+            base.clone(),
+            set("run.fixed_time_step=100.0"),
+            vec!["run.fixed_time_step", "100"],
+        ),
+        (
+            "negative end time",
+            base.clone(),
+            set("run.end_time=-1"),
+            vec!["run.end_time", "-1"],
+        ),
+        (
+            "CFL above one",
+            base.clone(),
+            set("run.cfl=2.5"),
+            vec!["run.cfl", "2.5"],
+        ),
+        (
+            "zero threads",
+            base.clone(),
+            set("run.threads=0"),
+            vec!["run.threads", "0"],
+        ),
+        (
+            "3D gravity in 2D",
+            base.clone(),
+            set("physics.gravity=[0.0, 0.0, -9.81]"),
+            vec!["physics.gravity", "2 components"],
+        ),
+        (
+            "dimension four",
+            base.clone(),
+            set("dimension=4"),
+            vec!["dimension", "4"],
+        ),
+        (
+            "negative tank size",
+            edit("size = [0.4, 0.2]", "size = [-0.4, 0.2]"),
+            vec![],
+            vec!["tank.size", "-0.4"],
+        ),
+        (
+            "misspelt section",
+            edit("[resolution]", "[resolutoin]"),
+            vec![],
+            vec!["resolutoin"],
+        ),
+        (
+            "unknown VTK field",
+            format!("{base}\n[output]\nfields = [\"vorticity\"]\n"),
+            vec![],
+            vec!["output.fields", "vorticity"],
+        ),
+        (
+            "broken TOML",
+            edit("[physics]", "[physics"),
+            vec![],
+            vec!["scene file"],
+        ),
+        (
+            "override without =",
+            base.clone(),
+            set("resolution.spacing"),
+            vec!["--set", "resolution.spacing"],
+        ),
+        (
+            "override through a number",
+            base.clone(),
+            set("resolution.spacing.x=1"),
+            vec!["--set", "not a table"],
+        ),
+        (
+            "smoothing ratio 10",
+            base.clone(),
+            set("resolution.smoothing_ratio=10"),
+            vec!["resolution.smoothing_ratio", "10"],
+        ),
+        (
+            "negative viscosity",
+            base.clone(),
+            set("viscosity.alpha=-0.1"),
+            vec!["viscosity.alpha", "-0.1"],
+        ),
+        (
+            "negative sound speed",
+            base.clone(),
+            set("physics.sound_speed=-3"),
+            vec!["physics.sound_speed", "-3"],
+        ),
+        (
+            "billions of particles",
+            base.clone(),
+            set("resolution.spacing=1e-6"),
+            vec!["resolution.spacing", "particles"],
+        ),
+        (
+            "Tait gamma below one",
+            base.clone(),
+            set("eos.gamma=0.2"),
+            vec!["eos.gamma", "0.2"],
+        ),
+        (
+            "probe with three coordinates",
+            edit("position = [0.2, 0.0]", "position = [0.2, 0.0, 0.1]"),
+            vec![],
+            vec!["p_floor", "position"],
+        ),
+    ]
+}
+
+#[test]
+fn every_malformed_scene_gets_a_one_line_error_naming_the_field() {
+    link_plugins();
+    let cases = cases();
+    assert!(cases.len() >= 20);
+    for (what, text, overrides, words) in cases {
+        let result = std::panic::catch_unwind(|| Scene::from_toml(&text, &overrides).map(|_| ()));
+        let outcome = result.unwrap_or_else(|_| panic!("{what}: panicked"));
+        let message = match outcome {
+            Ok(()) => panic!("{what}: accepted"),
+            Err(e) => e.to_string(),
+        };
+        assert!(
+            !message.contains('\n'),
+            "{what}: multi-line message:\n{message}"
+        );
+        for w in words {
+            assert!(
+                message.contains(w),
+                "{what}: message lacks `{w}`: {message}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_command_line_reports_a_bad_scene_with_exit_code_2_and_one_line() {
+    let dir = temp_dir("badcli");
+    let scene = dir.join("bad.toml");
+    std::fs::write(&scene, still_water_2d(-0.008, 1.0, "DynamicBoundary")).unwrap();
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_ressac"))
+        .args([
+            "run",
+            scene.to_str().unwrap(),
+            "--out",
+            dir.join("out").to_str().unwrap(),
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(stderr.trim().lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.contains("resolution.spacing") && stderr.contains("-0.008"),
+        "{stderr}"
+    );
+    assert!(
+        !dir.join("out").join("gauges.csv").exists(),
+        "nothing is computed"
+    );
+}

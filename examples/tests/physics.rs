@@ -1,0 +1,191 @@
+//! Physics of the WCSPH scheme at coarse resolution (release mode): hydrostatic pressure in
+//! 2D and 3D, the dam-break front against Martin & Moyce, and bitwise reproducibility
+//! across thread counts.
+
+mod common;
+
+use common::*;
+use ressac_core::run::run_scene;
+use ressac_core::Scene;
+use ressac_examples::{link_plugins, load_scene, metrics};
+
+fn run(scene: &Scene, dir: &std::path::Path) -> serde_json::Value {
+    let outcome = run_scene(scene, dir, &mut |_| {}).expect("run");
+    assert!(
+        outcome.failure.is_none(),
+        "run stopped: {:?}",
+        outcome.failure
+    );
+    outcome.summary
+}
+
+#[test]
+fn still_water_keeps_hydrostatic_pressure_and_stays_still_in_2d() {
+    link_plugins();
+    let scene = Scene::from_toml(&still_water_2d(0.008, 1.0, "DynamicBoundary"), &[]).unwrap();
+    let dir = temp_dir("hydrostatic2d");
+    let summary = run(&scene, &dir);
+    let table = gauges(&dir);
+    let expected = 1000.0 * 9.81 * 0.12;
+    // Average the floor pressure over the last 0.2 s (acoustic noise of a WCSPH start).
+    let p: Vec<f64> = table
+        .series("p_floor")
+        .into_iter()
+        .filter(|(t, _)| *t > 0.8)
+        .map(|(_, p)| p)
+        .collect();
+    let mean = p.iter().sum::<f64>() / p.len() as f64;
+    assert!(
+        (mean / expected - 1.0).abs() < 0.05,
+        "floor pressure {mean} Pa, ρgh = {expected} Pa"
+    );
+    // Kinetic energy per unit mass stays far below (1 % of sqrt(g h))².
+    let mass = 1000.0 * 0.4 * 0.12;
+    let (_, ke) = *table.series("kinetic_energy").last().unwrap();
+    let rms_speed = (2.0 * ke / mass).sqrt();
+    assert!(
+        rms_speed < 0.01 * (9.81f64 * 0.12).sqrt(),
+        "rms speed {rms_speed} m/s"
+    );
+    let (_, level) = *table.series("y_left").last().unwrap();
+    assert!(
+        (level - 0.12).abs() < 0.008,
+        "water level at the wall {level} m"
+    );
+    assert_eq!(summary["diagnostics"]["max_particles_outside_tank"], 0);
+}
+
+#[test]
+fn still_water_in_3d_is_hydrostatic() {
+    link_plugins();
+    let text = r#"
+name = "still_water_3d"
+dimension = 3
+[physics]
+gravity = [0.0, 0.0, -9.81]
+density = 1000.0
+kinematic_viscosity = 1.0e-6
+[resolution]
+spacing = 0.01
+[tank]
+size = [0.1, 0.1, 0.1]
+roof = true
+[[fluid]]
+min = [0.0, 0.0, 0.0]
+max = [0.1, 0.1, 0.06]
+[kernel]
+type = "WendlandC2"
+[eos]
+type = "Tait"
+[integrator]
+type = "Symplectic"
+[wall]
+type = "DynamicBoundary"
+[viscosity]
+type = "Artificial"
+alpha = 0.1
+[density_diffusion]
+type = "Fourtakas"
+delta = 0.1
+[run]
+end_time = 0.3
+[[gauges]]
+type = "PressureProbe"
+name = "p_floor"
+position = [0.05, 0.05, 0.0]
+[[gauges]]
+type = "KineticEnergy"
+name = "kinetic_energy"
+"#;
+    let scene = Scene::from_toml(text, &[]).unwrap();
+    let dir = temp_dir("hydrostatic3d");
+    run(&scene, &dir);
+    let table = gauges(&dir);
+    let expected = 1000.0 * 9.81 * 0.06;
+    let p: Vec<f64> = table
+        .series("p_floor")
+        .into_iter()
+        .filter(|(t, _)| *t > 0.2)
+        .map(|(_, p)| p)
+        .collect();
+    let mean = p.iter().sum::<f64>() / p.len() as f64;
+    assert!(
+        (mean / expected - 1.0).abs() < 0.1,
+        "3D floor pressure {mean} Pa, ρgh = {expected} Pa"
+    );
+}
+
+#[test]
+fn dam_break_front_at_a_over_20_meets_the_error_bound() {
+    let scene = load_scene(
+        &scenes().join("dam_break.toml"),
+        &[
+            "resolution.spacing=0.0073".into(),
+            "run.end_time=0.35".into(),
+            "output.vtk_interval=0".into(),
+        ],
+    )
+    .unwrap();
+    let dir = temp_dir("dambreak20");
+    run(&scene, &dir);
+    let front = gauges(&dir).series("x_front");
+    let error = metrics::front_error(&front, 0.146, 9.81, 0.584).expect("front data");
+    assert_eq!(
+        error.reached, 14,
+        "every Martin & Moyce station inside the tank is reached"
+    );
+    assert!(error.raw < 0.15, "raw front error {} (T units)", error.raw);
+    assert!(
+        error.shifted < 0.08,
+        "shifted front error {} (T units)",
+        error.shifted
+    );
+    // The simulated front leads the experiment (the gate-opening delay of Martin & Moyce).
+    assert!(error.shift < 0.0);
+}
+
+#[test]
+fn one_and_two_threads_give_bitwise_identical_particles() {
+    let scene = load_scene(
+        &scenes().join("dam_break.toml"),
+        &[
+            "resolution.spacing=0.0073".into(),
+            "run.end_time=0.05".into(),
+        ],
+    )
+    .unwrap();
+    let state = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut sim = scene.build_2d().unwrap();
+            while sim.time < 0.05 {
+                sim.advance(0.05).unwrap();
+            }
+            let p = &sim.system.particles;
+            let mut rows: Vec<(u32, [u64; 5])> = (0..p.len())
+                .map(|i| {
+                    (
+                        p.id[i],
+                        [
+                            p.position[i].x.to_bits(),
+                            p.position[i].y.to_bits(),
+                            p.velocity[i].x.to_bits(),
+                            p.velocity[i].y.to_bits(),
+                            p.density[i].to_bits(),
+                        ],
+                    )
+                })
+                .collect();
+            rows.sort_unstable();
+            (sim.step, rows)
+        })
+    };
+    let (steps_1, one) = state(1);
+    let (steps_2, two) = state(2);
+    assert!(steps_1 > 100);
+    assert_eq!(steps_1, steps_2);
+    assert!(one == two, "particle states differ between 1 and 2 threads");
+}
