@@ -298,7 +298,7 @@ fn check_pos(field: &str, v: f64) -> Result<(), VofError> {
 }
 
 impl VofScene {
-    /// The profile times of the scene, or the case's defaults (CASES.md) when none are given.
+    /// The profile times of the scene, or the case's standard profile times when none are given.
     pub fn profile_times_or_default(&self) -> Vec<f64> {
         match &self.profile_times {
             Some(p) => p.clone(),
