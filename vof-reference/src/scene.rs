@@ -328,6 +328,14 @@ impl VofScene {
                 ));
             }
         }
+        if self.nx * self.ny > 16_777_216 {
+            return Err(VofError::Invalid(format!(
+                "nx, ny = {}, {}: {} cells is more than the limit of 16777216",
+                self.nx,
+                self.ny,
+                self.nx * self.ny
+            )));
+        }
         check_pos("tank.width", self.tank.width)?;
         check_pos("tank.height", self.tank.height)?;
         check_pos("end_time", self.end_time)?;

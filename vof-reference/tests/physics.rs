@@ -256,3 +256,47 @@ fn open_top_still_water() {
         "floor pressure {p} vs {expected}"
     );
 }
+
+/// A closed tank full of water moves as a rigid body with the tank: in the tank frame the
+/// impulsive start (−X'(0⁺)) and the body force −X''(t) are absorbed by the pressure and the
+/// relative velocity stays zero; the pressure then carries the horizontal gradient ρ X''.
+#[test]
+fn full_tank_moves_rigidly() {
+    let mut scene = common::scene("vof_sloshing.toml", "nx = 20\nny = 10\nend_time = 0.5");
+    scene.water = vec![ressac_vof::Rect {
+        x_min: 0.0,
+        x_max: 0.4,
+        y_min: 0.0,
+        y_max: 0.2,
+    }];
+    let mut sim = Simulation::new(&scene).unwrap();
+    assert!(
+        sim.max_speed() < 1e-9,
+        "impulsive start left {} m/s",
+        sim.max_speed()
+    );
+    while sim.t < 0.5 - 1e-12 {
+        let dt = sim.stable_dt().min(0.5 - sim.t);
+        sim.step(dt).unwrap();
+    }
+    assert!(
+        sim.max_speed() < 1e-6,
+        "relative velocity {} m/s",
+        sim.max_speed()
+    );
+    // Horizontal pressure difference across the tank: ∂p/∂x = ρ a_frame = −ρ X''(t).
+    let m = scene.motion.unwrap();
+    let (w1, w2) = (
+        2.0 * std::f64::consts::PI * m.f1,
+        2.0 * std::f64::consts::PI * m.f2,
+    );
+    let t = sim.t - 0.5 * sim.stable_dt().min(1e-3); // the force of the last step is at its midpoint
+    let xdd = -m.amplitude * (w1 * w1 * (w1 * t).sin() - w2 * w2 * (w2 * t).sin());
+    let g = &sim.grid;
+    let dp = sim.p[g.c(g.nx - 1, 0)] - sim.p[g.c(0, 0)];
+    let expected = -1000.0 * xdd * (g.nx - 1) as f64 * g.dx;
+    assert!(
+        (dp - expected).abs() < 0.02 * expected.abs() + 0.5,
+        "dp {dp} vs {expected}"
+    );
+}

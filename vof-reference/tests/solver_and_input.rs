@@ -111,6 +111,7 @@ fn bad_input_is_an_error() {
     let cases: Vec<(&str, &str, &str)> = vec![
         ("nx = 16", "nx = -16", "nx = -16"),
         ("ny = 16", "ny = 0", "ny = 0"),
+        ("nx = 16\nny = 16", "nx = 8000\nny = 8000", "64000000 cells"),
         ("end_time = 0.3", "end_time = -1.0", "end_time"),
         ("x_max = 0.146", "x_max = 0.7", "outside the tank"),
         ("y_min = 0.0", "y_min = 0.5", "empty rectangle"),
