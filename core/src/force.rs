@@ -49,6 +49,8 @@ pub struct PassInput<'a, V: Vector> {
     pub boundary_in_sums: bool,
     /// Whether boundary particles evolve their density by continuity (dynamic boundaries).
     pub boundary_density_evolves: bool,
+    /// Whether the viscosity term acts on fluid–wall pairs (false: free-slip walls).
+    pub wall_viscosity: bool,
 }
 
 /// What the interaction pass writes.
@@ -253,7 +255,9 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
                 smoothing_length: h,
                 mu,
             };
-            acceleration += self.viscosity.acceleration(&pair);
+            if fluid || input.wall_viscosity {
+                acceleration += self.viscosity.acceleration(&pair);
+            }
             if fluid {
                 density_rate += self.diffusion.density_rate(&pair);
             }

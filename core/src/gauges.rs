@@ -34,6 +34,8 @@ pub struct GaugeView<'a, V: Vector> {
     pub tank_displacement: V,
     /// Reference density ρ0.
     pub reference_density: f64,
+    /// Gravity.
+    pub gravity: V,
 }
 
 impl<V: Vector> GaugeView<'_, V> {
@@ -213,8 +215,11 @@ impl<V: Vector> Gauge<V> for ReturnFront {
 }
 generic_gauge_plugin!(ReturnFront, "ReturnFront");
 
-/// Pressure at a point: Shepard interpolation `Σ p_j W_j V_j / Σ W_j V_j` over fluid
-/// particles (V_j = m_j/ρ_j). Empty when no fluid particle is within the kernel support.
+/// Pressure at a point x: Shepard interpolation over fluid particles of their pressure
+/// carried hydrostatically to the probe, `Σ (p_j + ρ_j g·(x − x_j)) W_j V_j / Σ W_j V_j`
+/// (V_j = m_j/ρ_j), as Adami et al. (2012) extrapolate to walls; a probe on a wall then reads
+/// the wall pressure although the nearest fluid particles sit half a spacing away. Empty
+/// when no fluid particle is within the kernel support.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PressureProbe {
@@ -249,13 +254,53 @@ impl<V: Vector> Gauge<V> for PressureProbe {
         view.grid
             .for_each_neighbour(x, &p.position, r2, ParticleSet::Fluid, |j, _, d2| {
                 let w = (view.kernel)(d2.sqrt()) * p.mass[j] / p.density[j];
-                weighted += w * p.pressure[j];
+                let carried = p.pressure[j] + p.density[j] * view.gravity.dot(x - p.position[j]);
+                weighted += w * carried;
                 weights += w;
             });
         (weights > 0.0).then(|| weighted / weights)
     }
 }
 generic_gauge_plugin!(PressureProbe, "PressureProbe");
+
+/// Roof contact: 1 when a fluid particle centre comes within `gap · dx` of the roof (tank
+/// frame), else 0. The default gap of 1.5 dx is the equilibrium distance of fluid from a wall
+/// of wall particles, so a contact is fluid pressing against the roof.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RoofContact {
+    /// Column name.
+    pub name: String,
+    /// Contact distance in particle spacings (default 1.5).
+    #[serde(default = "default_roof_gap")]
+    pub gap: f64,
+}
+fn default_roof_gap() -> f64 {
+    1.5
+}
+impl RoofContact {
+    fn check(&self, _dimension: usize) -> Result<(), SceneError> {
+        if self.gap.is_finite() && self.gap > 0.0 {
+            Ok(())
+        } else {
+            Err(SceneError::invalid(
+                format!("gauges.{}.gap", self.name),
+                self.gap,
+                "must be positive",
+            ))
+        }
+    }
+}
+impl<V: Vector> Gauge<V> for RoofContact {
+    fn measure(&mut self, view: &GaugeView<V>) -> Option<f64> {
+        let roof = view.tank_size.vertical();
+        let limit = roof - self.gap * view.spacing;
+        let touching =
+            (0..view.particles.fluid_count).any(|i| view.tank_position(i).vertical() >= limit);
+        Some(if touching { 1.0 } else { 0.0 })
+    }
+}
+generic_gauge_plugin!(RoofContact, "RoofContact");
 
 /// Total mass of the fluid particles, kg (kg/m in 2D).
 #[derive(Clone, Debug, Serialize, Deserialize)]

@@ -78,6 +78,7 @@ fn gauge_view<'a, V: Vector>(
             crate::simulation::MotionFrame::TankFrame => V::ZERO,
         },
         reference_density: system.parameters.reference_density,
+        gravity: V::from_slice(&system.parameters.gravity),
     }
 }
 

@@ -171,6 +171,18 @@ impl<V: Vector> SphSystem<V> {
         }
     }
 
+    /// Velocity and acceleration of the tank's walls at time t in the computation's frame
+    /// (zero in the tank frame).
+    pub fn tank_kinematics(&self, t: f64) -> (V, V) {
+        match (&self.motion, self.frame) {
+            (Some(m), MotionFrame::MovingWalls) => (
+                V::from_slice(&m.velocity(t)),
+                V::from_slice(&m.acceleration(t)),
+            ),
+            _ => (V::ZERO, V::ZERO),
+        }
+    }
+
     /// The body acceleration felt by the fluid at time t.
     pub fn body_acceleration(&self, t: f64) -> V {
         match (&self.motion, self.frame) {
@@ -251,6 +263,7 @@ impl<V: Vector> OdeSystem for SphSystem<V> {
         let started = Instant::now();
         self.apply_motion(t);
         let body_acceleration = self.body_acceleration(t);
+        let (tank_velocity, tank_acceleration) = self.tank_kinematics(t);
         {
             let p = &mut self.particles;
             let eos = &*self.eos;
@@ -272,6 +285,9 @@ impl<V: Vector> OdeSystem for SphSystem<V> {
                 density: &mut p.density,
                 pressure: &mut p.pressure,
                 mass: &p.mass,
+                body: &p.body,
+                tank_velocity,
+                tank_acceleration,
                 eos: &*self.eos,
                 body_acceleration,
                 kernel: &kernel,
@@ -294,6 +310,7 @@ impl<V: Vector> OdeSystem for SphSystem<V> {
             body_acceleration,
             boundary_in_sums: self.wall.boundary_in_sums(),
             boundary_density_evolves: self.wall.boundary_density_evolves(),
+            wall_viscosity: self.wall.wall_viscosity(),
         };
         let mut output = PassOutput {
             acceleration: &mut p.acceleration,
@@ -314,6 +331,8 @@ impl<V: Vector> OdeSystem for SphSystem<V> {
             mass: &p.mass,
             spacing: self.parameters.spacing,
             sound_speed: self.parameters.reference_sound_speed,
+            kernel: &kernel,
+            support_radius: force.support_radius(),
         };
         self.wall.add_forces(&forces, &mut p.acceleration[..]);
         self.boundary_time += wall_start.elapsed();

@@ -29,6 +29,12 @@ pub struct WallPrepare<'a, V: Vector> {
     pub pressure: &'a mut [f64],
     /// Masses.
     pub mass: &'a [f64],
+    /// Body index of every particle (0 = the tank, 1.. = obstacles).
+    pub body: &'a [u16],
+    /// Velocity of the tank's walls (body 0) in the frame of the computation.
+    pub tank_velocity: V,
+    /// Acceleration of the tank's walls (body 0) in the frame of the computation.
+    pub tank_acceleration: V,
     /// The equation of state.
     pub eos: &'a dyn EquationOfState,
     /// Body acceleration of the fluid (gravity, tank-frame inertia).
@@ -55,6 +61,10 @@ pub struct WallForces<'a, V: Vector> {
     pub spacing: f64,
     /// Reference sound speed.
     pub sound_speed: f64,
+    /// Kernel `W(r)`.
+    pub kernel: &'a (dyn Fn(f64) -> f64 + Sync),
+    /// Kernel support radius.
+    pub support_radius: f64,
 }
 
 /// A wall model at run time.
@@ -66,6 +76,11 @@ pub trait WallModel<V: Vector>: Send + Sync {
     /// Whether boundary particles evolve their density by continuity.
     fn boundary_density_evolves(&self) -> bool {
         false
+    }
+    /// Whether the viscosity term acts between fluid and wall particles (no-slip); false
+    /// gives a free-slip wall.
+    fn wall_viscosity(&self) -> bool {
+        true
     }
     /// Sets boundary pressure, density and velocity before the interaction pass.
     fn prepare(&self, _context: &mut WallPrepare<V>) {}
@@ -84,5 +99,24 @@ pub trait WallPlugin: Debug + Send + Sync {
             plugin: format!("{self:?}"),
             reason: "not available in 3D".into(),
         })
+    }
+}
+
+impl<V: Vector> WallPrepare<'_, V> {
+    /// The prescribed velocity of boundary particle b (its body's velocity).
+    pub fn wall_velocity(&self, b: usize) -> V {
+        if self.body[b] == 0 {
+            self.tank_velocity
+        } else {
+            V::ZERO
+        }
+    }
+    /// The prescribed acceleration of boundary particle b.
+    pub fn wall_acceleration(&self, b: usize) -> V {
+        if self.body[b] == 0 {
+            self.tank_acceleration
+        } else {
+            V::ZERO
+        }
     }
 }

@@ -76,8 +76,36 @@ pub fn run_file(
             }
             Ok(summary)
         }
+        "vof" => {
+            let scene: ressac_vof::VofScene =
+                document.try_into().map_err(|e: toml::de::Error| {
+                    CliError::Input(format!(
+                        "scene file: {}",
+                        ressac_core::scene::one_line(&e.to_string())
+                    ))
+                })?;
+            scene
+                .validate()
+                .map_err(|e| CliError::Input(e.to_string()))?;
+            let mut vof_progress = |t: f64, end: f64| progress(t, end);
+            ressac_vof::run(&scene, out, &mut vof_progress)
+                .map_err(|e| CliError::Stopped(e.to_string()))?;
+            let path = out.join("summary.json");
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+            let mut summary: Value = serde_json::from_str(&text)
+                .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+            let reference = scene.water.first().map(|w| CaseReference {
+                case: scene.case.name().to_string(),
+                column_width: w.x_max - w.x_min,
+                tank_width: scene.tank.width,
+                gravity: scene.fluids.gravity.abs(),
+            });
+            add_errors(&mut summary, out, reference.as_ref())?;
+            Ok(summary)
+        }
         other => Err(CliError::Input(format!(
-            "scene field `method` = \"{other}\": unknown method (known: sph)"
+            "scene field `method` = \"{other}\": unknown method (known: sph, vof)"
         ))),
     }
 }
