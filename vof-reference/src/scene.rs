@@ -9,6 +9,17 @@
 //! nx = 64
 //! ny = 64
 //! end_time = 2.0
+//! # optional, with their defaults:
+//! courant = 0.1               # largest cell Courant number
+//! dt_max = 1e-3               # s
+//! tolerance = 1e-8            # pressure solver: ‖b − A p‖₂ ≤ tolerance ‖b‖₂
+//! max_iterations = 5000       # pressure solver; reaching it is an error
+//! advection = "cicsam"        # "cicsam" | "plic" | "upwind"
+//! k_gamma = 1.0               # CICSAM blending factor
+//! gauge_interval = 0.01       # s
+//! profile_times = [0.2, 0.4, 0.6, 0.8]   # default: the case's standard times
+//! vtk_interval = 0.0          # s, 0 = no VTK files
+//! return_depth = 0.073        # m, x_return threshold (cases 2 and 3)
 //!
 //! [tank]
 //! width = 0.584
@@ -34,6 +45,13 @@
 //! f1 = 1.598
 //! f2 = 1.307
 //! t_stop = 3.43
+//!
+//! [fluids]                    # optional, defaults shown
+//! water_density = 1000.0
+//! water_kinematic_viscosity = 1e-6
+//! air_density = 1.2
+//! air_dynamic_viscosity = 1.8e-5
+//! gravity = 9.81
 //! ```
 //!
 //! Every table has `deny_unknown_fields`, so a misspelt key is an error, not a silent default.

@@ -268,3 +268,26 @@ fn gauges_on_synthetic_fields() {
         .iter()
         .any(|&(x, y)| (x - 0.425).abs() < 1e-12 && (y - 0.2).abs() < 1e-12));
 }
+
+/// The scene format example in the `scene` module documentation parses and validates.
+#[test]
+fn documented_scene_example_is_valid() {
+    let src =
+        std::fs::read_to_string(format!("{}/src/scene.rs", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let doc: Vec<&str> = src
+        .lines()
+        .filter_map(|l| l.strip_prefix("//!"))
+        .map(|l| l.strip_prefix(' ').unwrap_or(l))
+        .collect();
+    let start = doc.iter().position(|l| l.starts_with("```toml")).unwrap() + 1;
+    let end = start
+        + doc[start..]
+            .iter()
+            .position(|l| l.starts_with("```"))
+            .unwrap();
+    let text = doc[start..end].join("\n");
+    let scene: VofScene = toml::from_str(&text).unwrap_or_else(|e| panic!("{e}\n{text}"));
+    scene.validate().unwrap();
+    assert_eq!(scene.obstacle.len(), 1);
+    assert!(scene.motion.is_some());
+}
