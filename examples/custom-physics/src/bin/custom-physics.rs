@@ -1,0 +1,111 @@
+//! Runs a scene of this crate (default `scenes/custom.toml`) and prints what the plugins did.
+//!
+//! `custom-physics [scene.toml] [--out DIR] [--set key=value]...`
+
+use ressac_core::integrator::OdeSystem;
+use ressac_core::Vector;
+use ressac_custom_physics::{run_2d, stats, CustomScene};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let mut scene = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes/custom.toml");
+    let mut out = None;
+    let mut overrides = Vec::new();
+    let mut args = std::env::args().skip(1);
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "--out" => out = args.next().map(PathBuf::from),
+            "--set" => overrides.extend(args.next()),
+            "-h" | "--help" => {
+                println!("custom-physics [scene.toml] [--out DIR] [--set key=value]...");
+                return ExitCode::SUCCESS;
+            }
+            _ => scene = PathBuf::from(arg),
+        }
+    }
+    match run(&scene, out, &overrides) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("error: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(path: &std::path::Path, out: Option<PathBuf>, overrides: &[String]) -> Result<(), String> {
+    let custom = CustomScene::from_file(path, overrides).map_err(|e| e.to_string())?;
+    let scene = &custom.scene;
+    println!("scene {} ({})", scene.name, path.display());
+    let (mut sim, log) = run_2d(&custom, out.as_deref()).map_err(|e| e.to_string())?;
+    let system = &sim.system;
+    let p = &system.particles;
+    println!(
+        "{} fluid + {} wall particles, {} steps to t = {:.4} s, dt in [{:.3e}, {:.3e}] s",
+        p.fluid_count,
+        p.boundary_count(),
+        sim.step,
+        sim.time,
+        sim.time_steps.min_dt,
+        sim.time_steps.max_dt
+    );
+    println!("interaction pass: {}", system.force.describe());
+    for pass in &system.extra_passes {
+        println!("extra pair pass:  {}", pass.name());
+    }
+    println!(
+        "integrator:       {:?} (order {}, {} evaluation per step)",
+        sim.integrator,
+        sim.integrator.order(),
+        sim.integrator.evaluations_per_step()
+    );
+    println!("equation of state: {:?}", system.eos);
+    println!("wall model:       {:?}", scene.wall);
+    let s = stats::snapshot();
+    println!("what the plugins did:");
+    println!(
+        "  TruncatedGaussian: W(0) = {:.4e} m⁻², support {:.4e} m, up to {} neighbours",
+        system.force.kernel_value(0.0),
+        system.force.support_radius(),
+        sim.full_neighbours
+    );
+    let rho0 = system.parameters.reference_density;
+    println!(
+        "  TaitBackground: {} pressure evaluations; p(ρ0) = {:.3} Pa, density at zero pressure {:.4} kg/m³",
+        s.eos_particles,
+        system.eos.pressure(rho0),
+        system.eos.density(0.0)
+    );
+    println!(
+        "  MorrisViscosity: {} passes, largest viscous acceleration {:.3e} m/s²",
+        s.pass_calls, s.pass_max_acceleration
+    );
+    println!("  EulerCromer: {} steps", s.integrator_steps);
+    println!(
+        "  LennardJones: {} calls, {} fluid–wall contacts, largest wall acceleration {:.3e} m/s²",
+        s.wall_calls, s.wall_contacts, s.wall_max_acceleration
+    );
+    println!("gauges:");
+    println!("  t        {}", log.columns.join("  "));
+    for (t, values) in &log.rows {
+        let cells: Vec<String> = values
+            .iter()
+            .map(|v| v.map_or("-".into(), |v| format!("{v:.5e}")))
+            .collect();
+        println!("  {t:.4}  {}", cells.join("  "));
+    }
+    // The viscous part of the last accelerations: evaluate without the extra passes.
+    let with: Vec<_> = sim.system.particles.acceleration.clone();
+    let passes = std::mem::take(&mut sim.system.extra_passes);
+    sim.system.evaluate(sim.time).map_err(|e| e.to_string())?;
+    let nf = sim.system.particles.fluid_count;
+    let change = (0..nf)
+        .map(|i| (with[i] - sim.system.particles.acceleration[i]).norm())
+        .fold(0.0, f64::max);
+    sim.system.extra_passes = passes;
+    println!("the extra pass changes the final accelerations by up to {change:.3e} m/s²");
+    if let Some(out) = out {
+        println!("gauges written to {}", out.join("gauges.csv").display());
+    }
+    Ok(())
+}
