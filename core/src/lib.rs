@@ -21,6 +21,7 @@ pub mod eos;
 pub mod error;
 pub mod force;
 pub mod gauges;
+pub mod guide;
 pub mod integrator;
 pub mod kernel;
 pub mod motion;

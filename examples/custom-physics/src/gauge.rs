@@ -45,7 +45,11 @@ impl GaugePlugin for WallClearance {
     }
     fn validate(&self, _dimension: usize) -> Result<(), SceneError> {
         if self.name.is_empty() {
-            return Err(SceneError::invalid("gauges.name", "\"\"", "must not be empty"));
+            return Err(SceneError::invalid(
+                "gauges.name",
+                "\"\"",
+                "must not be empty",
+            ));
         }
         Ok(())
     }

@@ -162,7 +162,11 @@ pub fn run_2d(
     let mut gauges: Vec<Box<dyn Gauge<DVec2>>> =
         scene.gauges.iter().map(|g| g.build_2d()).collect();
     let mut log = GaugeLog {
-        columns: scene.gauges.iter().map(|g| g.column().to_string()).collect(),
+        columns: scene
+            .gauges
+            .iter()
+            .map(|g| g.column().to_string())
+            .collect(),
         rows: Vec::new(),
     };
     let mut folder = match out {

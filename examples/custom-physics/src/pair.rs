@@ -25,8 +25,11 @@ use std::fmt::Debug;
 pub trait PairPassPlugin: Debug + Send + Sync {
     /// Checks the pass against the scene and the built simulation, and attaches it. An error
     /// here stops the build, before any time step.
-    fn attach_2d(&self, scene: &Scene, simulation: &mut Simulation<DVec2>)
-        -> Result<(), SceneError>;
+    fn attach_2d(
+        &self,
+        scene: &Scene,
+        simulation: &mut Simulation<DVec2>,
+    ) -> Result<(), SceneError>;
     /// The 3D version.
     fn attach_3d(
         &self,

@@ -94,7 +94,9 @@ fn run(path: &std::path::Path, out: Option<PathBuf>, overrides: &[String]) -> Re
             .collect();
         println!("  {t:.4}  {}", cells.join("  "));
     }
-    // The viscous part of the last accelerations: evaluate without the extra passes.
+    // The viscous part of the accelerations: two evaluations of the final state, with and
+    // without the extra passes.
+    sim.system.evaluate(sim.time).map_err(|e| e.to_string())?;
     let with: Vec<_> = sim.system.particles.acceleration.clone();
     let passes = std::mem::take(&mut sim.system.extra_passes);
     sim.system.evaluate(sim.time).map_err(|e| e.to_string())?;

@@ -1,0 +1,426 @@
+//! # Writing physics plugins
+//!
+//! Ressac's physics lives in plugins behind traits. A plugin written in your own crate is
+//! used exactly like a bundled one: implement the trait, register a scene name with
+//! [typetag](https://docs.rs/typetag), link the crate, and name it in a scene file. The crate
+//! `ressac-custom-physics` (`examples/custom-physics/`) is a complete example: a truncated
+//! Gaussian kernel, Tait with a background pressure, Morris laminar viscosity as an extra
+//! pair pass, an Euler-Cromer integrator, a wall-clearance gauge and a Lennard-Jones wall,
+//! run from `examples/custom-physics/scenes/custom.toml`.
+//!
+//! ## Which trait for which physics
+//!
+//! | physics | implement | scene section | called |
+//! |---|---|---|---|
+//! | smoothing kernel | [`Kernel`] + [`KernelPlugin`] | `[kernel] type = ".."` | inlined in the pair loop |
+//! | equation of state | [`EquationOfState`] | `[eos] type = ".."` | once per particle per evaluation, batched |
+//! | time integration | [`Integrator`] | `[integrator] type = ".."` | once per step |
+//! | walls | [`WallPlugin`] → [`WallModel`] | `[wall] type = ".."` | before and after the interaction pass |
+//! | measurements | [`GaugePlugin`] → [`Gauge`] | `[[gauges]] type = ".."` | every `run.gauge_interval` |
+//! | tank motion | [`Motion`] | `[tank.motion] type = ".."` | every evaluation |
+//! | viscosity, density diffusion | [`ViscosityTerm`], [`DiffusionTerm`] | `[viscosity]`, `[density_diffusion]` | inlined in the pair loop |
+//! | any other pair physics | [`ExtraPairPass`] | none yet (attach in Rust) | after the interaction pass |
+//!
+//! The built-in viscosity and density-diffusion terms are a closed set ([`ViscosityChoice`],
+//! [`DiffusionChoice`]): the interaction pass is monomorphised over them and the kernel, so a
+//! pair term costs nothing when absent and inlines when present. Pair physics of your own
+//! (surface tension, another viscosity law) is an [`ExtraPairPass`]: one virtual call per
+//! evaluation, its own loop over the neighbour grid.
+//!
+//! ## Conventions: what each method returns
+//!
+//! SI units throughout; in 2D a "mass" is kg/m and a pressure force per unit length.
+//!
+//! - **Kernel.** `W(r, h) = σ_d / h^d · f(q)`, `q = r/h`. [`Kernel::shape`] is `f(q)`,
+//!   [`Kernel::shape_derivative`] is `f'(q)` (≤ 0 for a bell-shaped kernel),
+//!   [`Kernel::support`] the cut-off in units of h (`f(q) = 0` beyond), and
+//!   [`Kernel::normalisation`] `σ_d` so that `∫ W dV = 1` in `d` = 1, 2, 3 dimensions. The
+//!   pass uses `∇_i W_ij = F(r) (x_i − x_j)` with `F(r) = σ_d / h^(d+1) · f'(q) / r`
+//!   ([`KernelEval::gradient_factor`]); `F ≤ 0`, so `∇_i W_ij` points from i towards j.
+//! - **Interaction pass** ([`crate::force`]): continuity
+//!   `dρ_i/dt = Σ_j m_j (v_i − v_j)·∇_i W_ij`, momentum
+//!   `dv_i/dt = g − Σ_j m_j (p_i/ρ_i² + p_j/ρ_j²) ∇_i W_ij + viscosity`. An
+//!   [`ExtraPairPass::add`] *adds* its `dv_i/dt` (m/s²) and `dρ_i/dt` (kg/m³/s) to the fluid
+//!   entries `0..fluid_count` of [`PassOutput`]; it must not overwrite them, and it should be
+//!   a gather (each particle sums over its own neighbours and writes only its own entry) so it
+//!   can run in parallel and stays deterministic.
+//! - **Equation of state.** [`EquationOfState::pressure`] in Pa *relative to the ambient
+//!   pressure at the free surface*: scenes build their initial state with
+//!   `density(ρ0 g depth)` and the free surface carries zero pressure, so `density(0)` is the
+//!   density of fluid at rest at the surface. [`EquationOfState::density`] is the inverse of
+//!   `pressure`, [`EquationOfState::sound_speed`] is `sqrt(dp/dρ)` (it sets the time step),
+//!   and [`EquationOfState::calibrate`] receives ρ0 and c0 once before the run and returns a
+//!   [`SceneError`] naming the bad parameter. Override [`EquationOfState::evaluate`] to
+//!   vectorise the batch.
+//! - **Integrator.** [`Integrator::step`] advances [`OdeState`] (flat `f64` slices of the
+//!   moving particles: one implementation serves 2D and 3D) from `t` to `t + dt`, calling
+//!   [`OdeSystem::evaluate`] as many times as [`Integrator::evaluations_per_step`] says.
+//!   After `evaluate`, `acceleration` and `density_rate` hold the derivatives at the current
+//!   state.
+//! - **Wall model.** [`WallModel::boundary_in_sums`] says whether wall particles enter the
+//!   SPH sums; [`WallModel::prepare`] sets their pressure, density and velocity before the
+//!   pass; [`WallModel::add_forces`] adds accelerations (m/s²) to fluid particles after it.
+//!   [`WallPlugin::build_2d`] checks the parameters and returns the model or a
+//!   [`SceneError`].
+//! - **Gauge.** [`Gauge::measure`] returns one number per gauge time, or `None` for an empty
+//!   cell; positions in the tank frame ([`GaugeView::tank_position`]).
+//!
+//! ## A plugin gets only what it asks for
+//!
+//! No plugin sees the whole simulation. Each stage hands its plugin a view with exactly the
+//! slices that stage may read or write: [`EquationOfState::evaluate`] gets densities and
+//! fills pressures and sound speeds; an integrator gets [`OdeState`]; a wall model gets
+//! [`WallPrepare`] (it may set boundary pressure, density and velocity) and [`WallForces`]
+//! (read-only, plus the acceleration slice); an extra pass gets [`PassInput`] (read-only) and
+//! [`PassOutput`]; a gauge gets [`GaugeView`]. Arrays that only some physics needs are
+//! allocated only when a plugin asks for them: [`Particles::anchor`] (rest positions of
+//! moving walls) exists when the tank moves, and [`Particles::viscous_velocity`] when the wall
+//! model returns `true` from [`WallModel::needs_viscous_velocity`]. Parameters that a plugin
+//! needs from the scene are checked when the scene is read ([`EquationOfState::calibrate`],
+//! [`GaugePlugin::validate`], and serde itself: `deny_unknown_fields`, `try_from`) or when the
+//! simulation is built ([`WallPlugin::build_2d`]), never in the middle of a run.
+//!
+//! ## Registration and linking
+//!
+//! Each plugin trait is `#[typetag::serde(tag = "type")]`: a scene section
+//! `[eos] type = "MyEos"` is deserialised into whichever type registered the name `"MyEos"`
+//! with `#[typetag::serde(name = "MyEos")]`. The registrations are collected at program
+//! start from every crate *linked into the program*. The linker drops a library crate none
+//! of whose items is used, and its registrations with it, so each plugin crate offers an
+//! empty `pub fn link() {}` (`ressac_kernels::link()`, `ressac_eos::link()`,
+//! `ressac_integrators::link()`, `ressac_boundaries::link()`) to call once before reading a
+//! scene. Naming a plugin that is not registered stops the scene with a one-line error that
+//! lists the registered names:
+//!
+//! ```
+//! use ressac_core::Scene;
+//! // No kernel crate is linked into this example: the list of known kernels is empty.
+//! let err = Scene::from_toml("[kernel]\ntype = \"Gaussian\"\n", &[]).unwrap_err();
+//! let message = err.to_string();
+//! assert!(message.contains("unknown variant `Gaussian`"), "{message}");
+//! assert!(message.contains("there are no variants"), "{message}");
+//! ```
+//!
+//! With kernels registered, the message reads ``unknown variant `Gaussian`, expected one of
+//! `CubicSpline`, `QuinticSpline`, ...`` (the complete example below checks it).
+//!
+//! ## A complete example
+//!
+//! A kernel, an equation of state, an integrator, a wall model and a gauge, registered and
+//! named in a scene, then an extra pair pass attached after the build and a few steps run.
+//! The same code in a crate of its own works unchanged (add `serde` and `typetag` to its
+//! dependencies).
+//!
+//! ```
+//! use ressac_core::eos::{EosReference, EquationOfState};
+//! use ressac_core::force::{ExtraPairPass, ForceModel, ForceSpec, PassInput, PassOutput};
+//! use ressac_core::gauges::{Gauge, GaugePlugin, GaugeView};
+//! use ressac_core::integrator::{Integrator, OdeSystem};
+//! use ressac_core::kernel::{Kernel, KernelPlugin};
+//! use ressac_core::neighbours::ParticleSet;
+//! use ressac_core::wall::{WallModel, WallPlugin, WallPrepare};
+//! use ressac_core::{DVec2, DVec3, RunError, Scene, SceneError, Vector};
+//! use serde::{Deserialize, Serialize};
+//!
+//! // A kernel: f(q) = (1 − q²/4)³ on q < 2 (the "poly6" shape), σ_d = 1 / ∫ f dᵈq.
+//! #[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+//! struct Bell;
+//! impl Kernel for Bell {
+//!     fn support(&self) -> f64 { 2.0 }
+//!     fn shape(&self, q: f64) -> f64 { if q < 2.0 { (1.0 - 0.25 * q * q).powi(3) } else { 0.0 } }
+//!     fn shape_derivative(&self, q: f64) -> f64 {
+//!         if q < 2.0 { -1.5 * q * (1.0 - 0.25 * q * q).powi(2) } else { 0.0 }
+//!     }
+//!     fn normalisation(&self, dim: usize) -> f64 {
+//!         let pi = std::f64::consts::PI;
+//!         [35.0 / 64.0, 1.0 / pi, 315.0 / (512.0 * pi)][dim - 1]
+//!     }
+//! }
+//! #[typetag::serde(name = "Bell")]
+//! impl KernelPlugin for Bell {
+//!     fn force_model_2d(&self, spec: &ForceSpec) -> Box<dyn ForceModel<DVec2>> { spec.build(*self) }
+//!     fn force_model_3d(&self, spec: &ForceSpec) -> Box<dyn ForceModel<DVec3>> { spec.build(*self) }
+//! }
+//!
+//! // An equation of state: Tait, p = B((ρ/ρ0)^7 − 1), B = c0² ρ0 / 7.
+//! #[derive(Clone, Debug, Default, Serialize, Deserialize)]
+//! struct MyTait {
+//!     #[serde(skip)] rho0: f64,
+//!     #[serde(skip)] c0: f64,
+//! }
+//! #[typetag::serde(name = "MyTait")]
+//! impl EquationOfState for MyTait {
+//!     fn calibrate(&mut self, reference: EosReference) -> Result<(), SceneError> {
+//!         self.rho0 = reference.density;
+//!         self.c0 = reference.sound_speed;
+//!         Ok(())
+//!     }
+//!     fn pressure(&self, rho: f64) -> f64 {
+//!         self.c0 * self.c0 * self.rho0 / 7.0 * ((rho / self.rho0).powi(7) - 1.0)
+//!     }
+//!     fn density(&self, p: f64) -> f64 {
+//!         self.rho0 * (p * 7.0 / (self.c0 * self.c0 * self.rho0) + 1.0).powf(1.0 / 7.0)
+//!     }
+//!     fn sound_speed(&self, rho: f64) -> f64 { self.c0 * (rho / self.rho0).powi(3) }
+//! }
+//!
+//! // An integrator: symplectic Euler (kick, drift, then the density with the new velocity).
+//! #[derive(Clone, Debug, Default, Serialize, Deserialize)]
+//! struct SymplecticEuler;
+//! #[typetag::serde(name = "SymplecticEuler")]
+//! impl Integrator for SymplecticEuler {
+//!     fn evaluations_per_step(&self) -> usize { 2 }
+//!     fn order(&self) -> usize { 1 }
+//!     fn step(&mut self, system: &mut dyn OdeSystem, t: f64, dt: f64) -> Result<(), RunError> {
+//!         system.evaluate(t)?;
+//!         {
+//!             let s = system.state();
+//!             for (v, a) in s.velocity.iter_mut().zip(s.acceleration) { *v += dt * a; }
+//!             for (x, v) in s.position.iter_mut().zip(s.velocity.iter()) { *x += dt * v; }
+//!         }
+//!         system.evaluate(t + dt)?;
+//!         let s = system.state();
+//!         for (rho, d) in s.density.iter_mut().zip(s.density_rate) { *rho += dt * d; }
+//!         Ok(())
+//!     }
+//! }
+//!
+//! // A wall model: dynamic boundary particles (in the sums, density by continuity, never
+//! // below the density of zero pressure).
+//! #[derive(Clone, Debug, Default, Serialize, Deserialize)]
+//! struct Dynamic;
+//! impl<V: Vector> WallModel<V> for Dynamic {
+//!     fn boundary_density_evolves(&self) -> bool { true }
+//!     fn prepare(&self, c: &mut WallPrepare<V>) {
+//!         let rest = c.eos.density(0.0);
+//!         for b in c.fluid_count..c.density.len() {
+//!             if c.density[b] < rest { c.density[b] = rest; c.pressure[b] = 0.0; }
+//!         }
+//!     }
+//! }
+//! #[typetag::serde(name = "Dynamic")]
+//! impl WallPlugin for Dynamic {
+//!     fn build_2d(&self) -> Result<Box<dyn WallModel<DVec2>>, SceneError> { Ok(Box::new(Dynamic)) }
+//! }
+//!
+//! // A gauge: the largest fluid density.
+//! #[derive(Clone, Debug, Serialize, Deserialize)]
+//! struct MaxDensity { name: String }
+//! impl<V: Vector> Gauge<V> for MaxDensity {
+//!     fn measure(&mut self, view: &GaugeView<V>) -> Option<f64> {
+//!         let p = view.particles;
+//!         p.density[..p.fluid_count].iter().cloned().reduce(f64::max)
+//!     }
+//! }
+//! #[typetag::serde(name = "MaxDensity")]
+//! impl GaugePlugin for MaxDensity {
+//!     fn column(&self) -> &str { &self.name }
+//!     fn build_2d(&self) -> Box<dyn Gauge<DVec2>> { Box::new(self.clone()) }
+//!     fn build_3d(&self) -> Box<dyn Gauge<DVec3>> { Box::new(self.clone()) }
+//! }
+//!
+//! // A pair pass: a drag towards the mean velocity of the neighbours (a crude viscosity),
+//! // dv_i/dt += −k Σ_j (m_j/ρ_j) W_ij (v_i − v_j).
+//! struct Drag { k: f64, kernel: Bell, h: f64 }
+//! impl<V: Vector> ExtraPairPass<V> for Drag {
+//!     fn name(&self) -> String { format!("Drag(k = {})", self.k) }
+//!     fn add(&self, input: &PassInput<V>, radius: f64, output: &mut PassOutput<V>) {
+//!         let sigma = self.kernel.normalisation(V::DIM) / self.h.powi(V::DIM as i32);
+//!         for i in 0..input.fluid_count {
+//!             let mut sum = V::ZERO;
+//!             input.grid.for_each_neighbour(
+//!                 input.position[i], input.position, radius * radius, ParticleSet::Fluid,
+//!                 |j, _offset, r2| {
+//!                     let w = sigma * self.kernel.shape(r2.sqrt() / self.h);
+//!                     sum += (input.velocity[i] - input.velocity[j])
+//!                         * (input.mass[j] / input.density[j] * w);
+//!                 },
+//!             );
+//!             output.acceleration[i] += sum * (-self.k); // add, never overwrite
+//!         }
+//!     }
+//! }
+//!
+//! // The plugins pass Ressac's kernel checks (see "Testing a plugin" below).
+//! use ressac_core::testing::{gradient_consistency, radial_integral};
+//! for dim in 1..=3 { assert!((radial_integral(&Bell, dim) - 1.0).abs() < 1e-9); }
+//! assert!(gradient_consistency(&Bell) < 1e-6);
+//!
+//! // A scene naming them: still water, 0.2 m × 0.1 m, in a 0.3 m × 0.15 m tank.
+//! let text = r#"
+//!     name = "guide"
+//!     [physics]
+//!     gravity = [0.0, -9.81]
+//!     density = 1000.0
+//!     kinematic_viscosity = 1.0e-6
+//!     [resolution]
+//!     spacing = 0.01
+//!     [tank]
+//!     size = [0.3, 0.15]
+//!     [[fluid]]
+//!     min = [0.0, 0.0]
+//!     max = [0.2, 0.1]
+//!     [kernel]
+//!     type = "Bell"
+//!     [eos]
+//!     type = "MyTait"
+//!     [integrator]
+//!     type = "SymplecticEuler"
+//!     [wall]
+//!     type = "Dynamic"
+//!     [viscosity]
+//!     type = "Artificial"
+//!     alpha = 0.1
+//!     [density_diffusion]
+//!     type = "None"
+//!     [run]
+//!     end_time = 0.01
+//!     [[gauges]]
+//!     type = "MaxDensity"
+//!     name = "rho_max"
+//! "#;
+//! let scene = Scene::from_toml(text, &[]).expect("scene");
+//!
+//! // A misspelt name lists the registered ones.
+//! let bad = Scene::from_toml(&text.replace("\"Bell\"", "\"Bel\""), &[]).unwrap_err();
+//! assert!(bad.to_string().contains("expected `Bell`"), "{bad}");
+//!
+//! // Build, attach the pair pass, re-evaluate so the first step sees it, run.
+//! let mut sim = scene.build_2d().expect("build");
+//! sim.system.extra_passes.push(Box::new(Drag { k: 1.0, kernel: Bell, h: scene.smoothing_length() }));
+//! sim.system.evaluate(sim.time).expect("initial evaluation");
+//! assert!(sim.system.force.describe().contains("Bell"));
+//! let mut gauges: Vec<_> = scene.gauges.iter().map(|g| g.build_2d()).collect();
+//! while sim.time < scene.run.end_time - 1e-12 {
+//!     sim.advance(scene.run.end_time).expect("step");
+//! }
+//! assert!(sim.step >= 5);
+//! let force = &*sim.system.force;
+//! let kernel = |r: f64| force.kernel_value(r);
+//! let view = GaugeView {
+//!     time: sim.time,
+//!     particles: &sim.system.particles,
+//!     grid: &sim.system.grid,
+//!     spacing: sim.system.parameters.spacing,
+//!     support_radius: force.support_radius(),
+//!     kernel: &kernel,
+//!     tank_size: DVec2::new(0.3, 0.15),
+//!     tank_roof: scene.tank.roof,
+//!     tank_displacement: DVec2::ZERO,
+//!     reference_density: 1000.0,
+//!     gravity: DVec2::new(0.0, -9.81),
+//! };
+//! let rho_max = gauges[0].measure(&view).unwrap();
+//! // Hydrostatic: the bottom row starts at ρ ≈ ρ0 + ρ0 g h / c0² ≈ 1009 kg/m³
+//! // (c0 = 10 sqrt(g h), so the density varies by about 1 %).
+//! assert!(rho_max > 1005.0 && rho_max < 1015.0, "{rho_max}");
+//! ```
+//!
+//! A scene file has no section that names extra pair passes yet, and
+//! [`run_scene`](crate::run::run_scene) builds its simulation internally: attach passes in
+//! Rust as above and drive the loop with [`Simulation::advance`]. `ressac-custom-physics`
+//! shows how a crate reads its own `[[pair_passes]]` array (its own typetag trait) from the
+//! scene text before handing the rest to [`Scene::from_document`]. Note that the force
+//! time-step criterion only sees the accelerations of the interaction pass, not those added
+//! by extra passes or [`WallModel::add_forces`], and the viscous criterion only the built-in
+//! laminar viscosity ([`SimParameters::viscous_time_step_viscosity`] may be raised by hand).
+//!
+//! ## Testing a plugin
+//!
+//! [`crate::testing`] holds the checks Ressac's own kernels pass: [`radial_integral`]
+//! (`∫ W dV = 1` in 1, 2, 3 dimensions), [`lattice_moments`] (on a regular lattice
+//! `Σ V_j W_ij ≈ 1`, `Σ V_j ∇W_ij = 0`, `Σ V_j (x_j − x_i) ⊗ ∇W(x_j − x_i) ≈ −I`) and
+//! [`gradient_consistency`] (`f'` against a finite difference of `f`):
+//!
+//! ```
+//! use ressac_core::kernel::Kernel;
+//! use ressac_core::testing::{gradient_consistency, lattice_moments, radial_integral};
+//!
+//! #[derive(Clone, Copy, Debug)]
+//! struct Bell;
+//! impl Kernel for Bell {
+//!     fn support(&self) -> f64 { 2.0 }
+//!     fn shape(&self, q: f64) -> f64 { if q < 2.0 { (1.0 - 0.25 * q * q).powi(3) } else { 0.0 } }
+//!     fn shape_derivative(&self, q: f64) -> f64 {
+//!         if q < 2.0 { -1.5 * q * (1.0 - 0.25 * q * q).powi(2) } else { 0.0 }
+//!     }
+//!     fn normalisation(&self, dim: usize) -> f64 {
+//!         let pi = std::f64::consts::PI;
+//!         [35.0 / 64.0, 1.0 / pi, 315.0 / (512.0 * pi)][dim - 1]
+//!     }
+//! }
+//! for dim in 1..=3 {
+//!     assert!((radial_integral(&Bell, dim) - 1.0).abs() < 1e-9);
+//! }
+//! let m = lattice_moments(&Bell, 2, 1.3);
+//! assert!((m.sum_w - 1.0).abs() < 0.02, "Σ V W = {}", m.sum_w);
+//! assert!(m.sum_gradient[0].abs() < 1e-9 && m.sum_gradient[1].abs() < 1e-9);
+//! // −1.024 for this kernel at h/dx = 1.3: the lattice sum is a quadrature of the integral.
+//! assert!((m.moment[0][0] + 1.0).abs() < 0.03, "moment {:?}", m.moment);
+//! assert!(m.moment[0][1].abs() < 1e-9, "moment {:?}", m.moment);
+//! assert!(gradient_consistency(&Bell) < 1e-6);
+//! ```
+//!
+//! For an equation of state, check `density(pressure(ρ)) = ρ` and
+//! `sound_speed² = dp/dρ` by a finite difference. For a wall model, an equation of state or a
+//! pair pass, the hydrostatic check is the one that matters: still water in a tank must keep
+//! its floor pressure at `ρ g h` and stay still. Write the scene with your plugin in it (as
+//! `examples/tests/common/mod.rs` does with `still_water_2d`), run it for about a second with
+//! [`run_scene`](crate::run::run_scene) (gauges land in `gauges.csv`), and compare the mean of
+//! a `PressureProbe` at the floor over the last part of the run with `ρ g h`
+//! (`examples/tests/physics.rs`: within 5 % at 15 particles across the depth). Make the test
+//! able to fail: run it once with a deliberately wrong plugin (a kernel with the wrong
+//! normalisation, a wall with no force) and see it fail. Run physics tests with
+//! `cargo test --release`.
+//!
+//! [`Kernel`]: crate::kernel::Kernel
+//! [`Kernel::shape`]: crate::kernel::Kernel::shape
+//! [`Kernel::shape_derivative`]: crate::kernel::Kernel::shape_derivative
+//! [`Kernel::support`]: crate::kernel::Kernel::support
+//! [`Kernel::normalisation`]: crate::kernel::Kernel::normalisation
+//! [`KernelPlugin`]: crate::kernel::KernelPlugin
+//! [`KernelEval::gradient_factor`]: crate::kernel::KernelEval::gradient_factor
+//! [`EquationOfState`]: crate::eos::EquationOfState
+//! [`EquationOfState::pressure`]: crate::eos::EquationOfState::pressure
+//! [`EquationOfState::density`]: crate::eos::EquationOfState::density
+//! [`EquationOfState::sound_speed`]: crate::eos::EquationOfState::sound_speed
+//! [`EquationOfState::calibrate`]: crate::eos::EquationOfState::calibrate
+//! [`EquationOfState::evaluate`]: crate::eos::EquationOfState::evaluate
+//! [`Integrator`]: crate::integrator::Integrator
+//! [`Integrator::step`]: crate::integrator::Integrator::step
+//! [`Integrator::evaluations_per_step`]: crate::integrator::Integrator::evaluations_per_step
+//! [`OdeState`]: crate::integrator::OdeState
+//! [`OdeSystem::evaluate`]: crate::integrator::OdeSystem::evaluate
+//! [`WallPlugin`]: crate::wall::WallPlugin
+//! [`WallPlugin::build_2d`]: crate::wall::WallPlugin::build_2d
+//! [`WallModel`]: crate::wall::WallModel
+//! [`WallModel::boundary_in_sums`]: crate::wall::WallModel::boundary_in_sums
+//! [`WallModel::prepare`]: crate::wall::WallModel::prepare
+//! [`WallModel::add_forces`]: crate::wall::WallModel::add_forces
+//! [`WallModel::needs_viscous_velocity`]: crate::wall::WallModel::needs_viscous_velocity
+//! [`WallPrepare`]: crate::wall::WallPrepare
+//! [`WallForces`]: crate::wall::WallForces
+//! [`GaugePlugin`]: crate::gauges::GaugePlugin
+//! [`GaugePlugin::validate`]: crate::gauges::GaugePlugin::validate
+//! [`Gauge`]: crate::gauges::Gauge
+//! [`Gauge::measure`]: crate::gauges::Gauge::measure
+//! [`GaugeView`]: crate::gauges::GaugeView
+//! [`GaugeView::tank_position`]: crate::gauges::GaugeView::tank_position
+//! [`Motion`]: crate::motion::Motion
+//! [`ViscosityTerm`]: crate::pair_terms::ViscosityTerm
+//! [`DiffusionTerm`]: crate::pair_terms::DiffusionTerm
+//! [`ViscosityChoice`]: crate::pair_terms::ViscosityChoice
+//! [`DiffusionChoice`]: crate::pair_terms::DiffusionChoice
+//! [`ExtraPairPass`]: crate::force::ExtraPairPass
+//! [`ExtraPairPass::add`]: crate::force::ExtraPairPass::add
+//! [`PassInput`]: crate::force::PassInput
+//! [`PassOutput`]: crate::force::PassOutput
+//! [`Particles::anchor`]: crate::particles::Particles::anchor
+//! [`Particles::viscous_velocity`]: crate::particles::Particles::viscous_velocity
+//! [`SceneError`]: crate::SceneError
+//! [`Scene::from_document`]: crate::scene::Scene::from_document
+//! [`Simulation::advance`]: crate::simulation::Simulation::advance
+//! [`SimParameters::viscous_time_step_viscosity`]: crate::simulation::SimParameters::viscous_time_step_viscosity
+//! [`radial_integral`]: crate::testing::radial_integral
+//! [`lattice_moments`]: crate::testing::lattice_moments
+//! [`gradient_consistency`]: crate::testing::gradient_consistency
