@@ -735,7 +735,7 @@ pub fn run(
             serde_json::json!({
                 "grid": "uniform staggered MAC",
                 "projection": "Chorin fractional step, explicit Euler predictor",
-                "momentum_advection": "finite-volume MUSCL with van Leer limiter (advective form)",
+                "momentum_advection": "mass-consistent transport of rho u on the staggered control volumes: upwind control-volume density, MUSCL velocity with van Leer limiter",
                 "viscosity": "full stress mu (grad u + grad u^T), explicit",
                 "gravity": "face-centred body force removed by the projection (total pressure, balanced force)",
                 "face_density": "arithmetic mean of the two cells' mixture densities",
