@@ -159,7 +159,7 @@ fn custom_scene_runs_with_every_plugin_of_the_crate() {
     let nu = scene.physics.kinematic_viscosity;
     let radius = 3.0 * h;
     let (mut largest, mut power) = (0.0f64, 0.0);
-    for i in 0..nf {
+    for (i, with_pass) in with.iter().enumerate().take(nf) {
         let mut expected = DVec2::ZERO;
         for j in 0..nf {
             let d = p.position[i] - p.position[j];
@@ -172,7 +172,7 @@ fn custom_scene_runs_with_every_plugin_of_the_crate() {
             expected += (p.velocity[i] - p.velocity[j])
                 * (p.mass[j] * nu * (ri + rj) / (ri * rj) * f * r * r / (r * r + 0.01 * h * h));
         }
-        let change = with[i] - p.acceleration[i];
+        let change = *with_pass - p.acceleration[i];
         assert!(
             (change - expected).length() < 1e-9 * (1.0 + expected.length()),
             "particle {i}: pass changed a by {change:?}, Morris gives {expected:?}"
