@@ -43,7 +43,9 @@
 //!   [`ExtraPairPass::add`] *adds* its `dv_i/dt` (m/s²) and `dρ_i/dt` (kg/m³/s) to the fluid
 //!   entries `0..fluid_count` of [`PassOutput`]; it must not overwrite them, and it should be
 //!   a gather (each particle sums over its own neighbours and writes only its own entry) so it
-//!   can run in parallel and stays deterministic.
+//!   can run in parallel and stays deterministic. It receives the kernel's support radius but
+//!   not the kernel: evaluate the scene's kernel through [`DynKernel`] (a copy of
+//!   `scene.kernel` made with [`clone_via_json`]) or bring a kernel of its own.
 //! - **Equation of state.** [`EquationOfState::pressure`] in Pa *relative to the ambient
 //!   pressure at the free surface*: scenes build their initial state with
 //!   `density(ρ0 g depth)` and the free surface carries zero pressure, so `density(0)` is the
@@ -76,9 +78,11 @@
 //! allocated only when a plugin asks for them: [`Particles::anchor`] (rest positions of
 //! moving walls) exists when the tank moves, and [`Particles::viscous_velocity`] when the wall
 //! model returns `true` from [`WallModel::needs_viscous_velocity`]. Parameters that a plugin
-//! needs from the scene are checked when the scene is read ([`EquationOfState::calibrate`],
-//! [`GaugePlugin::validate`], and serde itself: `deny_unknown_fields`, `try_from`) or when the
-//! simulation is built ([`WallPlugin::build_2d`]), never in the middle of a run.
+//! needs from the scene belong where they fail before any time step: when the scene is read
+//! ([`EquationOfState::calibrate`], [`GaugePlugin::validate`], and serde itself:
+//! `deny_unknown_fields`, `#[serde(try_from = "...")]` for a kernel, which has no check of
+//! its own) or when the simulation is built ([`WallPlugin::build_2d`] returns a
+//! [`SceneError`]).
 //!
 //! ## Registration and linking
 //!
@@ -379,6 +383,8 @@
 //! [`Kernel::support`]: crate::kernel::Kernel::support
 //! [`Kernel::normalisation`]: crate::kernel::Kernel::normalisation
 //! [`KernelPlugin`]: crate::kernel::KernelPlugin
+//! [`DynKernel`]: crate::kernel::DynKernel
+//! [`clone_via_json`]: crate::scene::clone_via_json
 //! [`KernelEval::gradient_factor`]: crate::kernel::KernelEval::gradient_factor
 //! [`EquationOfState`]: crate::eos::EquationOfState
 //! [`EquationOfState::pressure`]: crate::eos::EquationOfState::pressure
