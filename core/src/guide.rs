@@ -289,35 +289,40 @@
 //! let bad = Scene::from_toml(&text.replace("\"Bell\"", "\"Bel\""), &[]).unwrap_err();
 //! assert!(bad.to_string().contains("expected `Bell`"), "{bad}");
 //!
-//! // Build, attach the pair pass, re-evaluate so the first step sees it, run.
+//! // The usual path: run the scene into a run folder; each gauge is a column of gauges.csv.
+//! let dir = std::env::temp_dir().join(format!("ressac-guide-{}", std::process::id()));
+//! let outcome = ressac_core::run::run_scene(&scene, &dir, &mut |_| {}).expect("run");
+//! assert!(outcome.failure.is_none(), "{:?}", outcome.failure);
+//! let csv = std::fs::read_to_string(dir.join("gauges.csv")).unwrap();
+//! assert_eq!(csv.lines().next(), Some("t,rho_max"));
+//! let last = csv.lines().last().unwrap();
+//! let rho_max: f64 = last.split(',').nth(1).unwrap().parse().unwrap();
+//! // Hydrostatic: the bottom row starts at ρ ≈ ρ0 + ρ0 g h / c0² ≈ 1009 kg/m³
+//! // (c0 = 10 sqrt(g h), so the density varies by about 1 %).
+//! assert!(rho_max > 1005.0 && rho_max < 1015.0, "{rho_max}");
+//! std::fs::remove_dir_all(&dir).ok();
+//!
+//! // With an extra pass: build, attach, evaluate again (the build evaluated the initial
+//! // derivatives without it), then advance.
 //! let mut sim = scene.build_2d().expect("build");
-//! sim.system.extra_passes.push(Box::new(Drag { k: 1.0, kernel: Bell, h: scene.smoothing_length() }));
-//! sim.system.evaluate(sim.time).expect("initial evaluation");
 //! assert!(sim.system.force.describe().contains("Bell"));
-//! let mut gauges: Vec<_> = scene.gauges.iter().map(|g| g.build_2d()).collect();
+//! sim.system.extra_passes.push(Box::new(Drag { k: 50.0, kernel: Bell, h: scene.smoothing_length() }));
+//! sim.system.evaluate(sim.time).expect("initial evaluation");
 //! while sim.time < scene.run.end_time - 1e-12 {
 //!     sim.advance(scene.run.end_time).expect("step");
 //! }
 //! assert!(sim.step >= 5);
-//! let force = &*sim.system.force;
-//! let kernel = |r: f64| force.kernel_value(r);
-//! let view = GaugeView {
-//!     time: sim.time,
-//!     particles: &sim.system.particles,
-//!     grid: &sim.system.grid,
-//!     spacing: sim.system.parameters.spacing,
-//!     support_radius: force.support_radius(),
-//!     kernel: &kernel,
-//!     tank_size: DVec2::new(0.3, 0.15),
-//!     tank_roof: scene.tank.roof,
-//!     tank_displacement: DVec2::ZERO,
-//!     reference_density: 1000.0,
-//!     gravity: DVec2::new(0.0, -9.81),
-//! };
-//! let rho_max = gauges[0].measure(&view).unwrap();
-//! // Hydrostatic: the bottom row starts at ρ ≈ ρ0 + ρ0 g h / c0² ≈ 1009 kg/m³
-//! // (c0 = 10 sqrt(g h), so the density varies by about 1 %).
-//! assert!(rho_max > 1005.0 && rho_max < 1015.0, "{rho_max}");
+//! // The pass's share of the accelerations: evaluate with and without it.
+//! sim.system.evaluate(sim.time).unwrap();
+//! let with = sim.system.particles.acceleration.clone();
+//! let passes = std::mem::take(&mut sim.system.extra_passes);
+//! sim.system.evaluate(sim.time).unwrap();
+//! let p = &sim.system.particles;
+//! let largest = (0..p.fluid_count)
+//!     .map(|i| (with[i] - p.acceleration[i]).length())
+//!     .fold(0.0, f64::max);
+//! assert!(largest > 0.0, "the drag changed nothing");
+//! sim.system.extra_passes = passes;
 //! ```
 //!
 //! A scene file has no section that names extra pair passes yet, and
