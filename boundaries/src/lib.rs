@@ -169,9 +169,10 @@ impl<V: Vector> WallModel<V> for RepulsiveWall {
 
 /// Generalised wall particles (Adami, Hu & Adams 2012, J. Comput. Phys. 231, eq. 27):
 /// `p_w = (Σ_f p_f W_wf + (g − a_w)·Σ_f ρ_f (x_w − x_f) W_wf) / Σ_f W_wf`, `ρ_w = ρ(p_w)`
-/// from the inverse EOS. No-slip walls use the extrapolated velocity
-/// `v_w = 2 v_wall − Σ_f v_f W_wf / Σ_f W_wf` in the viscous term; free-slip walls have no
-/// viscous interaction. Wall particles without fluid neighbours keep ρ0 and p = 0.
+/// from the inverse EOS. The continuity equation sees the wall's own velocity; no-slip walls
+/// use the extrapolated velocity `v_w = 2 v_wall − Σ_f v_f W_wf / Σ_f W_wf` in the viscous
+/// term only; free-slip walls have no viscous interaction. Wall particles without fluid
+/// neighbours keep ρ0 and p = 0.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GeneralisedWall {
@@ -191,6 +192,9 @@ impl<V: Vector> WallModel<V> for GeneralisedWall {
     fn wall_viscosity(&self) -> bool {
         !self.free_slip
     }
+    fn needs_viscous_velocity(&self) -> bool {
+        true
+    }
     fn prepare(&self, c: &mut WallPrepare<V>) {
         use rayon::prelude::*;
         let nf = c.fluid_count;
@@ -199,6 +203,7 @@ impl<V: Vector> WallModel<V> for GeneralisedWall {
         let (fluid_velocity, wall_velocity) = c.velocity.split_at_mut(nf);
         let (fluid_density, wall_density) = c.density.split_at_mut(nf);
         let (fluid_pressure, wall_pressure) = c.pressure.split_at_mut(nf);
+        let viscous: &mut [V] = c.viscous_velocity;
         let (fluid_velocity, fluid_density, fluid_pressure) =
             (&*fluid_velocity, &*fluid_density, &*fluid_pressure);
         let (grid, position, kernel, eos, body) = (c.grid, c.position, c.kernel, c.eos, c.body);
@@ -209,9 +214,10 @@ impl<V: Vector> WallModel<V> for GeneralisedWall {
             .par_iter_mut()
             .zip(wall_density.par_iter_mut())
             .zip(wall_pressure.par_iter_mut())
+            .zip(viscous.par_iter_mut())
             .enumerate()
             .with_min_len(512)
-            .for_each(|(k, ((v, rho), p))| {
+            .for_each(|(k, (((v, rho), p), viscous_v))| {
                 let b = nf + k;
                 let (own_velocity, own_acceleration) = if body[b] == 0 {
                     (tank_velocity, tank_acceleration)
@@ -229,19 +235,19 @@ impl<V: Vector> WallModel<V> for GeneralisedWall {
                     hydro += effective.dot(d) * fluid_density[j] * w;
                     sum_v += fluid_velocity[j] * w;
                 });
+                *v = own_velocity;
                 if sum_w > 0.0 {
                     *p = (sum_p + hydro) / sum_w;
                     *rho = eos.density(*p);
-                    let smoothed = sum_v * (1.0 / sum_w);
-                    *v = if free_slip {
+                    *viscous_v = if free_slip {
                         own_velocity
                     } else {
-                        own_velocity * 2.0 - smoothed
+                        own_velocity * 2.0 - sum_v * (1.0 / sum_w)
                     };
                 } else {
                     *p = 0.0;
                     *rho = rho0;
-                    *v = own_velocity;
+                    *viscous_v = own_velocity;
                 }
             });
     }

@@ -51,6 +51,9 @@ pub struct PassInput<'a, V: Vector> {
     pub boundary_density_evolves: bool,
     /// Whether the viscosity term acts on fluid–wall pairs (false: free-slip walls).
     pub wall_viscosity: bool,
+    /// Velocities of boundary particles in the viscous term (indexed from the first boundary
+    /// particle), or empty to use `velocity`.
+    pub viscous_velocity: &'a [V],
 }
 
 /// What the interaction pass writes.
@@ -255,8 +258,21 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
                 smoothing_length: h,
                 mu,
             };
-            if fluid || input.wall_viscosity {
+            if fluid {
                 acceleration += self.viscosity.acceleration(&pair);
+            } else if input.wall_viscosity {
+                if input.viscous_velocity.is_empty() {
+                    acceleration += self.viscosity.acceleration(&pair);
+                } else {
+                    let v_wall = input.viscous_velocity[j - input.fluid_count];
+                    let relative_velocity = v_i - v_wall;
+                    let viscous_pair = PairData {
+                        relative_velocity,
+                        mu: h * relative_velocity.dot(offset) / (r2 + eta2),
+                        ..pair
+                    };
+                    acceleration += self.viscosity.acceleration(&viscous_pair);
+                }
             }
             if fluid {
                 density_rate += self.diffusion.density_rate(&pair);

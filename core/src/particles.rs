@@ -42,6 +42,9 @@ pub struct Particles<V: Vector> {
     pub body: Vec<u16>,
     /// Rest positions of boundary particles that belong to moving bodies (empty otherwise).
     pub anchor: Vec<V>,
+    /// Velocity of boundary particles in the viscous term, when the wall model sets one
+    /// apart from the wall velocity (no-slip extrapolation; empty otherwise).
+    pub viscous_velocity: Vec<V>,
     scratch_vector: Vec<V>,
     scratch_scalar: Vec<f64>,
     scratch_id: Vec<u32>,
@@ -139,9 +142,22 @@ impl<V: Vector> Particles<V> {
             &mut self.scratch_id,
         );
         permute_slice(&mut self.body[range.clone()], order, &mut self.scratch_body);
-        if !self.anchor.is_empty() && start >= self.fluid_count {
+        if start >= self.fluid_count {
             let local = start - self.fluid_count..range.end - self.fluid_count;
-            permute_slice(&mut self.anchor[local], order, &mut self.scratch_vector);
+            if !self.anchor.is_empty() {
+                permute_slice(
+                    &mut self.anchor[local.clone()],
+                    order,
+                    &mut self.scratch_vector,
+                );
+            }
+            if !self.viscous_velocity.is_empty() {
+                permute_slice(
+                    &mut self.viscous_velocity[local],
+                    order,
+                    &mut self.scratch_vector,
+                );
+            }
         }
     }
 }

@@ -90,6 +90,9 @@ struct Diagnostics {
     initial_mass: f64,
     final_mass: f64,
     initial_energy: Option<f64>,
+    energy_scale: f64,
+    energy_drift: f64,
+    max_energy_growth: f64,
 }
 
 fn sample_diagnostics<V: Vector>(view: &GaugeView<V>, diagnostics: &mut Diagnostics) {
@@ -111,6 +114,18 @@ fn sample_diagnostics<V: Vector>(view: &GaugeView<V>, diagnostics: &mut Diagnost
             outside += 1;
         }
     }
+    // Mechanical energy Σ ½ m v² − m g·x (laboratory frame), relative to Σ m |g| H.
+    let mut energy = 0.0;
+    let mut scale = 0.0;
+    for i in 0..p.fluid_count {
+        energy += 0.5 * p.mass[i] * p.velocity[i].norm_squared()
+            - p.mass[i] * view.gravity.dot(p.position[i]);
+        scale += p.mass[i] * view.gravity.norm() * size.vertical();
+    }
+    let initial = *diagnostics.initial_energy.get_or_insert(energy);
+    diagnostics.energy_scale = scale.max(1e-300);
+    diagnostics.energy_drift = (energy - initial) / diagnostics.energy_scale;
+    diagnostics.max_energy_growth = diagnostics.max_energy_growth.max(diagnostics.energy_drift);
     diagnostics.max_density_variation = diagnostics.max_density_variation.max(variation);
     diagnostics.max_outside_tank = diagnostics.max_outside_tank.max(outside);
     diagnostics.final_mass = p.mass[..p.fluid_count].iter().sum();
@@ -166,6 +181,20 @@ fn drive<V: Vector>(
                     diagnostics.initial_mass = diagnostics.final_mass;
                 }
                 gauge_k += 1;
+                // Without a driving motion the mechanical energy can only fall: growth beyond
+                // 5 % of Σ m g H is an instability.
+                if scene.tank.motion.is_none() && diagnostics.energy_drift > 0.05 {
+                    failure = Some(RunError {
+                        step: sim.step,
+                        time: sim.time,
+                        particle: "-".into(),
+                        quantity: "energy".into(),
+                        reason: format!(
+                            "mechanical energy grew by {:.1} % of m g H without any forcing: the scheme is unstable (time step above the stability limit, or no dissipation)",
+                            100.0 * diagnostics.energy_drift
+                        ),
+                    });
+                }
             }
             while surface_k < surface_times.len() && sim.time >= surface_times[surface_k] - eps {
                 folder.surface(surface_times[surface_k], &free_surface_points(&view, 0.75))?;
@@ -182,7 +211,7 @@ fn drive<V: Vector>(
             }
         }
         sim.stage_times.output += output_start.elapsed();
-        if sim.time >= end - eps {
+        if failure.is_some() || sim.time >= end - eps {
             break;
         }
         let mut limit = (gauge_k as f64 * interval).min(end);
@@ -292,7 +321,14 @@ fn summary_json<V: Vector>(
     } else {
         0.0
     };
-    let _ = diagnostics.initial_energy;
+    let mut warnings = scene.warnings();
+    if diagnostics.max_density_variation > 0.01 {
+        warnings.push(format!(
+            "density varied by {:.1} % (more than 1 %): the sound speed c0 = {:.2} m/s is too low for this flow to be weakly compressible",
+            100.0 * diagnostics.max_density_variation,
+            system.parameters.reference_sound_speed
+        ));
+    }
     json!({
         "scene": scene.name,
         "case": scene.case,
@@ -354,7 +390,10 @@ fn summary_json<V: Vector>(
         },
         "time_step": sim.time_steps,
         "mass_error": mass_error,
+        "warnings": warnings,
         "diagnostics": {
+            "energy_drift": diagnostics.energy_drift,
+            "max_energy_growth": diagnostics.max_energy_growth,
             "max_density_variation": diagnostics.max_density_variation,
             "max_particles_outside_tank": diagnostics.max_outside_tank,
             "min_neighbours": system.last_stats.min_neighbours.1,

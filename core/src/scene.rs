@@ -16,7 +16,7 @@ use crate::motion::Motion;
 use crate::neighbours::CellGrid;
 use crate::pair_terms::{DiffusionChoice, ViscosityChoice};
 use crate::particles::{Particles, FLUID_BODY};
-use crate::simulation::{MotionFrame, SimParameters, Simulation, SphSystem};
+use crate::simulation::{DensityFilter, MotionFrame, SimParameters, Simulation, SphSystem};
 use crate::vector::Vector;
 use crate::wall::WallPlugin;
 use glam::{DVec2, DVec3};
@@ -61,6 +61,9 @@ pub struct Scene {
     pub viscosity: ViscosityChoice,
     /// Density diffusion term.
     pub density_diffusion: DiffusionChoice,
+    /// Optional periodic density re-initialisation.
+    #[serde(default)]
+    pub density_filter: Option<DensityFilter>,
     /// Run control.
     pub run: RunControl,
     /// Gauges, one column each in `gauges.csv`.
@@ -309,6 +312,24 @@ impl Scene {
         Ok(scene)
     }
 
+    /// Warnings for a valid but dubious scene (shown in the summary).
+    pub fn warnings(&self) -> Vec<String> {
+        let dx = self.resolution.spacing;
+        let mut warnings = Vec::new();
+        for (k, b) in self.fluid.iter().enumerate() {
+            let thinnest = (0..self.dimension)
+                .map(|a| b.max[a] - b.min[a])
+                .fold(f64::INFINITY, f64::min);
+            if thinnest / dx < 10.0 {
+                warnings.push(format!(
+                    "fluid[{k}] is only {:.1} particles across its smallest side ({thinnest} m at spacing {dx} m): fewer than about 10 particles resolve neither its pressure field nor its free surface",
+                    thinnest / dx
+                ));
+            }
+        }
+        warnings
+    }
+
     /// Tallest water block, m.
     pub fn water_height(&self) -> f64 {
         let axis = self.dimension - 1;
@@ -511,6 +532,13 @@ impl Scene {
                     ));
                 }
             }
+        }
+        if let Some(DensityFilter::Shepard { interval: 0 }) = self.density_filter {
+            return Err(SceneError::invalid(
+                "density_filter.interval",
+                0,
+                "must be at least 1 step",
+            ));
         }
         positive("run.end_time", self.run.end_time)?;
         if !(self.run.cfl > 0.0 && self.run.cfl <= 1.0) {
@@ -719,6 +747,7 @@ impl Scene {
             fixed_time_step: self.run.fixed_time_step,
             gravity: self.physics.gravity.clone(),
             density_band: self.run.density_band,
+            density_filter: self.density_filter,
         };
         let system = SphSystem::new(
             particles,

@@ -29,6 +29,18 @@ pub enum MotionFrame {
     TankFrame,
 }
 
+/// Periodic density re-initialisation (a filter of the continuity density's noise).
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(tag = "type", deny_unknown_fields)]
+pub enum DensityFilter {
+    /// Shepard filter (Colagrossi & Landrini 2003, J. Comput. Phys. 191) every `interval`
+    /// steps: `ρ_i = Σ_j m_j W_ij / Σ_j (m_j/ρ_j) W_ij` over fluid neighbours, i included.
+    Shepard {
+        /// Steps between filters (typically 20–50).
+        interval: u64,
+    },
+}
+
 /// Fixed numerical parameters of a run.
 #[derive(Clone, Debug)]
 pub struct SimParameters {
@@ -50,6 +62,8 @@ pub struct SimParameters {
     pub gravity: Vec<f64>,
     /// Density band of the watchdog, as a fraction of ρ0 (e.g. 0.2 means 0.8–1.2 ρ0 passes).
     pub density_band: f64,
+    /// Optional density re-initialisation.
+    pub density_filter: Option<DensityFilter>,
 }
 
 /// Which criterion bound the time step, and how often.
@@ -134,6 +148,10 @@ impl<V: Vector> SphSystem<V> {
         parameters: SimParameters,
     ) -> Self {
         let gravity = V::from_slice(&parameters.gravity);
+        let mut particles = particles;
+        if wall.needs_viscous_velocity() {
+            particles.viscous_velocity = vec![V::ZERO; particles.boundary_count()];
+        }
         Self {
             particles,
             grid,
@@ -283,6 +301,7 @@ impl<V: Vector> OdeSystem for SphSystem<V> {
                 position: &p.position,
                 velocity: &mut p.velocity,
                 density: &mut p.density,
+                viscous_velocity: &mut p.viscous_velocity,
                 pressure: &mut p.pressure,
                 mass: &p.mass,
                 body: &p.body,
@@ -311,6 +330,7 @@ impl<V: Vector> OdeSystem for SphSystem<V> {
             boundary_in_sums: self.wall.boundary_in_sums(),
             boundary_density_evolves: self.wall.boundary_density_evolves(),
             wall_viscosity: self.wall.wall_viscosity(),
+            viscous_velocity: &p.viscous_velocity,
         };
         let mut output = PassOutput {
             acceleration: &mut p.acceleration,
@@ -363,6 +383,7 @@ pub struct Simulation<V: Vector> {
     pub full_neighbours: u32,
     sort_cells: Vec<u32>,
     sort_order: Vec<u32>,
+    filtered: Vec<f64>,
     reference_dt: f64,
 }
 
@@ -392,6 +413,7 @@ impl<V: Vector> Simulation<V> {
             full_neighbours: 0,
             sort_cells: cells,
             sort_order: order,
+            filtered: Vec::new(),
             reference_dt: 0.0,
         };
         sim.reference_dt = sim.adaptive_time_step().0;
@@ -486,6 +508,11 @@ impl<V: Vector> Simulation<V> {
         self.integrator.step(&mut self.system, self.time, dt)?;
         self.time += dt;
         self.step += 1;
+        if let Some(DensityFilter::Shepard { interval }) = self.system.parameters.density_filter {
+            if interval > 0 && self.step.is_multiple_of(interval) {
+                self.shepard_filter();
+            }
+        }
         let integrated = Instant::now();
         let interaction = self.system.interaction_time - interaction_before;
         let boundary = self.system.boundary_time - boundary_before;
@@ -496,6 +523,39 @@ impl<V: Vector> Simulation<V> {
         self.watchdogs()?;
         self.stage_times.watchdogs += integrated.elapsed();
         Ok(dt)
+    }
+
+    /// Replaces fluid densities by their Shepard-filtered values (the derivatives are then
+    /// stale and re-evaluated by integrators that reuse them).
+    fn shepard_filter(&mut self) {
+        let system = &mut self.system;
+        let p = &system.particles;
+        let nf = p.fluid_count;
+        let r2 = system.force.support_radius().powi(2);
+        let force = &*system.force;
+        let grid = &system.grid;
+        self.filtered.resize(nf, 0.0);
+        self.filtered
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(crate::force::MIN_CHUNK)
+            .for_each(|(i, out)| {
+                let (mut num, mut den) = (0.0, 0.0);
+                grid.for_each_neighbour(
+                    p.position[i],
+                    &p.position,
+                    r2,
+                    ParticleSet::Fluid,
+                    |j, _, d2| {
+                        let w = force.kernel_value(d2.sqrt());
+                        num += p.mass[j] * w;
+                        den += p.mass[j] / p.density[j] * w;
+                    },
+                );
+                *out = if den > 0.0 { num / den } else { p.density[i] };
+            });
+        system.particles.density[..nf].copy_from_slice(&self.filtered);
+        system.derivatives_current = false;
     }
 
     /// Checks for non-finite values and densities outside the band around ρ0.

@@ -25,6 +25,9 @@ pub struct WallPrepare<'a, V: Vector> {
     pub velocity: &'a mut [V],
     /// Densities (boundary entries may be set).
     pub density: &'a mut [f64],
+    /// Viscous-term velocities of the boundary particles (empty unless the model asked for
+    /// them with [`WallModel::needs_viscous_velocity`]).
+    pub viscous_velocity: &'a mut [V],
     /// Pressures (boundary entries may be set).
     pub pressure: &'a mut [f64],
     /// Masses.
@@ -81,6 +84,11 @@ pub trait WallModel<V: Vector>: Send + Sync {
     /// gives a free-slip wall.
     fn wall_viscosity(&self) -> bool {
         true
+    }
+    /// Whether the model sets a viscous-term velocity of wall particles apart from their
+    /// wall velocity (the array is allocated only then).
+    fn needs_viscous_velocity(&self) -> bool {
+        false
     }
     /// Sets boundary pressure, density and velocity before the interaction pass.
     fn prepare(&self, _context: &mut WallPrepare<V>) {}

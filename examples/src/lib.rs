@@ -2,6 +2,9 @@
 //! the error metrics against experiment and reference, and the reports.
 
 pub mod metrics;
+pub mod plots;
+pub mod stability;
+pub mod validate;
 
 use ressac_core::scene::parse_document;
 use ressac_core::{Error, Scene, SceneError};
@@ -54,10 +57,20 @@ pub fn run_file(
     out: &Path,
     progress: &mut (dyn FnMut(f64, f64) + Send),
 ) -> Result<Value, CliError> {
-    link_plugins();
     let text = std::fs::read_to_string(path)
         .map_err(|e| CliError::Input(format!("scene file {}: {e}", path.display())))?;
-    let document = parse_document(&text, overrides)?;
+    run_text(&text, overrides, out, progress)
+}
+
+/// Runs a scene given as TOML text (SPH or VOF, from its `method`) into `out`.
+pub fn run_text(
+    text: &str,
+    overrides: &[String],
+    out: &Path,
+    progress: &mut (dyn FnMut(f64, f64) + Send),
+) -> Result<Value, CliError> {
+    link_plugins();
+    let document = parse_document(text, overrides)?;
     let method = document
         .get("method")
         .and_then(|m| m.as_str())

@@ -19,11 +19,10 @@ fn run(scene: &Scene, dir: &std::path::Path) -> serde_json::Value {
     outcome.summary
 }
 
-#[test]
-fn still_water_keeps_hydrostatic_pressure_and_stays_still_in_2d() {
+fn still_water(wall: &str, pressure_tolerance: f64) {
     link_plugins();
-    let scene = Scene::from_toml(&still_water_2d(0.008, 1.0, "DynamicBoundary"), &[]).unwrap();
-    let dir = temp_dir("hydrostatic2d");
+    let scene = Scene::from_toml(&still_water_2d(0.008, 1.0, wall), &[]).unwrap();
+    let dir = temp_dir(&format!("hydrostatic2d-{wall}"));
     let summary = run(&scene, &dir);
     let table = gauges(&dir);
     let expected = 1000.0 * 9.81 * 0.12;
@@ -36,8 +35,8 @@ fn still_water_keeps_hydrostatic_pressure_and_stays_still_in_2d() {
         .collect();
     let mean = p.iter().sum::<f64>() / p.len() as f64;
     assert!(
-        (mean / expected - 1.0).abs() < 0.05,
-        "floor pressure {mean} Pa, ρgh = {expected} Pa"
+        (mean / expected - 1.0).abs() < pressure_tolerance,
+        "{wall}: floor pressure {mean} Pa, ρgh = {expected} Pa"
     );
     // Kinetic energy per unit mass stays far below (1 % of sqrt(g h))².
     let mass = 1000.0 * 0.4 * 0.12;
@@ -53,6 +52,17 @@ fn still_water_keeps_hydrostatic_pressure_and_stays_still_in_2d() {
         "water level at the wall {level} m"
     );
     assert_eq!(summary["diagnostics"]["max_particles_outside_tank"], 0);
+}
+
+#[test]
+fn still_water_keeps_hydrostatic_pressure_and_stays_still_with_dynamic_boundaries() {
+    still_water("DynamicBoundary", 0.03);
+}
+
+#[test]
+fn still_water_keeps_hydrostatic_pressure_and_stays_still_with_generalised_walls() {
+    // The best wall model for hydrostatics: within 2 % of ρ g h.
+    still_water("GeneralisedWall", 0.02);
 }
 
 #[test]

@@ -1,0 +1,334 @@
+//! `ressac stability`: the stiff and extreme cases of the reference cases document. Every
+//! case must end with bounded physical results or stop with a diagnosis; the table gives the
+//! outcome, the largest density variation, the energy drift, the wall leakage and the wall
+//! time, plus the warnings each run raised.
+
+use crate::metrics::GaugeTable;
+use crate::validate::SCENES;
+use crate::{run_text, CliError};
+use serde_json::Value;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+fn scene(name: &str) -> &'static str {
+    SCENES
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, t)| *t)
+        .expect("embedded scene")
+}
+
+/// One case of the suite.
+pub struct StabilityCase {
+    /// Folder and table name.
+    pub name: String,
+    /// What it tests.
+    pub purpose: &'static str,
+    /// Scene file.
+    pub scene: &'static str,
+    /// Overrides.
+    pub overrides: Vec<String>,
+}
+
+fn case(
+    name: impl Into<String>,
+    purpose: &'static str,
+    scene: &'static str,
+    overrides: &[&str],
+) -> StabilityCase {
+    StabilityCase {
+        name: name.into(),
+        purpose,
+        scene,
+        overrides: overrides.iter().map(|s| s.to_string()).collect(),
+    }
+}
+
+/// Ressac's default plugin set (as in the validation).
+const RESSAC: [&str; 6] = [
+    "kernel.type=\"WendlandC2\"",
+    "integrator.type=\"Symplectic\"",
+    "viscosity.alpha=0.1",
+    "density_diffusion.type=\"MolteniColagrossi\"",
+    "density_diffusion.delta=0.1",
+    "wall.type=\"GeneralisedWall\"",
+];
+
+/// The cases; `quick` shortens the long ones.
+pub fn cases(quick: bool) -> Vec<StabilityCase> {
+    let a = 0.146;
+    let still_end = if quick {
+        "run.end_time=2.0"
+    } else {
+        "run.end_time=10.0"
+    };
+    fn db<'a>(extra: &[&'a str]) -> Vec<&'a str> {
+        let mut o: Vec<&'a str> = vec![
+            "resolution.spacing=0.0073",
+            "run.end_time=0.6",
+            "output.vtk_interval=0",
+        ];
+        o.extend_from_slice(extra);
+        o
+    }
+    let mut list = vec![
+        case(
+            "still_water_dynamic_boundary",
+            "sloshing tank at rest: speed < 1 % sqrt(gh), floor pressure within 2 %, no leakage",
+            "sloshing.toml",
+            &[
+                "tank.motion.terms=[]",
+                still_end,
+                "output.vtk_interval=0",
+                "integrator.type=\"Symplectic\"",
+            ],
+        ),
+        case(
+            "still_water_generalised_wall",
+            "same, generalised wall particles",
+            "sloshing.toml",
+            &[
+                "tank.motion.terms=[]",
+                still_end,
+                "output.vtk_interval=0",
+                "integrator.type=\"Symplectic\"",
+                "wall.type=\"GeneralisedWall\"",
+            ],
+        ),
+        case(
+            "still_water_repulsive_wall",
+            "same, repulsive wall",
+            "sloshing.toml",
+            &[
+                "tank.motion.terms=[]",
+                still_end,
+                "output.vtk_interval=0",
+                "integrator.type=\"Symplectic\"",
+                "wall.type=\"RepulsiveWall\"",
+            ],
+        ),
+    ];
+    for factor in [10, 20, 40, 80] {
+        let f = format!("physics.sound_speed_factor={factor}");
+        let mut o = db(&[]);
+        o.push(&f);
+        list.push(StabilityCase {
+            name: format!("stiff_eos_c0_{factor}"),
+            purpose: "dam break with a stiff EOS: bounded, same front",
+            scene: "dam_break.toml",
+            overrides: o.iter().map(|s| s.to_string()).collect(),
+        });
+    }
+    list.push(case(
+        "soft_eos_c0_3",
+        "c0 = 3 sqrt(g 2a): must warn that density varies by more than 1 %",
+        "dam_break.toml",
+        &db(&["physics.sound_speed_factor=3"]),
+    ));
+    list.push(case(
+        "scale_small",
+        "Froude similarity, a = 0.146 m, a/20",
+        "dam_break.toml",
+        &[
+            "resolution.spacing=0.0073",
+            "run.end_time=0.3",
+            "output.vtk_interval=0",
+            "output.surface_times=[]",
+        ],
+    ));
+    list.push(case(
+        "scale_large",
+        "Froude similarity, a = 14.6 m, a/20 (times scale by 10)",
+        "dam_break.toml",
+        &[
+            "resolution.spacing=0.73",
+            "run.end_time=3.0",
+            "run.gauge_interval=0.1",
+            "tank.size=[58.4, 58.4]",
+            "fluid.0.max=[14.6, 29.2]",
+            "gauges.0.max_height=7.3",
+            "gauges.0.stop_at=58.4",
+            "gauges.2.x=58.4",
+            "gauges.3.trigger_x=57.0",
+            "output.vtk_interval=0",
+            "output.surface_times=[]",
+        ],
+    ));
+    list.push(case("violent_sloshing", "case 1 with A × 4: repeated roof impacts", "sloshing.toml", &["tank.motion.terms=[{ amplitude = 0.03, frequency = 1.598 }, { amplitude = -0.03, frequency = 1.307 }]", if quick { "run.end_time=2.5" } else { "run.end_time=4.0" }, "output.vtk_interval=0"]));
+    list.push(case(
+        "no_stabilisation",
+        "no artificial viscosity, no density diffusion",
+        "dam_break.toml",
+        &db(&["viscosity.type=\"None\""]),
+    ));
+    list.push(case(
+        "no_stabilisation_plus_viscosity",
+        "the same with artificial viscosity α = 0.1 back",
+        "dam_break.toml",
+        &db(&[]),
+    ));
+    list.push(case(
+        "no_stabilisation_plus_diffusion",
+        "the same with δ-SPH density diffusion only",
+        "dam_break.toml",
+        &db(&[
+            "viscosity.type=\"None\"",
+            "density_diffusion.type=\"MolteniColagrossi\"",
+            "density_diffusion.delta=0.1",
+        ]),
+    ));
+    list.push(case(
+        "no_stabilisation_plus_shepard",
+        "the same with a Shepard density filter every 30 steps only",
+        "dam_break.toml",
+        &db(&[
+            "viscosity.type=\"None\"",
+            "density_filter.type=\"Shepard\"",
+            "density_filter.interval=30",
+        ]),
+    ));
+    // dt = 2 h / c0: twice the acoustic CFL limit (CFL number 1).
+    let h = 1.3 * 0.0073;
+    let c0 = 10.0 * (9.81f64 * 2.0 * a).sqrt();
+    let fixed = format!("run.fixed_time_step={}", 2.0 * h / c0);
+    list.push(StabilityCase {
+        name: "time_step_twice_cfl".into(),
+        purpose: "a fixed dt of twice the CFL limit h/c0",
+        scene: "dam_break.toml",
+        overrides: db(&[&fixed]).iter().map(|s| s.to_string()).collect(),
+    });
+    list.push(case(
+        "resolution_5_across",
+        "5 particles across the column: must warn",
+        "dam_break.toml",
+        &[
+            "resolution.spacing=0.0292",
+            "run.end_time=0.6",
+            "output.vtk_interval=0",
+        ],
+    ));
+    list.push(case(
+        "resolution_160_across",
+        "160 particles across the column",
+        "dam_break.toml",
+        &[
+            "resolution.spacing=0.0009125",
+            if quick {
+                "run.end_time=0.03"
+            } else {
+                "run.end_time=0.3"
+            },
+            "output.vtk_interval=0",
+            "output.surface_times=[]",
+        ],
+    ));
+    // Ressac's default set on the cases that stress stabilisation.
+    for base in ["violent_sloshing", "no_stabilisation"] {
+        if let Some(c) = list.iter().find(|c| c.name == base) {
+            let mut o = c.overrides.clone();
+            o.extend(RESSAC.iter().map(|s| s.to_string()));
+            if base == "no_stabilisation" {
+                o.push("viscosity.type=\"None\"".into());
+            }
+            list.push(StabilityCase {
+                name: format!("{base}_ressac_set"),
+                purpose: "the same with Ressac's default plugin set",
+                scene: c.scene,
+                overrides: o,
+            });
+        }
+    }
+    list
+}
+
+/// The Froude-similarity check: max |Z_small(T) − Z_large(T)| over common T.
+pub fn froude_difference(small: &Path, large: &Path) -> Option<f64> {
+    let scaled = |dir: &Path, a: f64| -> Vec<(f64, f64)> {
+        let s = (2.0 * 9.81 / a).sqrt();
+        GaugeTable::read(&dir.join("gauges.csv"))
+            .ok()
+            .map(|t| t.series("x_front"))
+            .unwrap_or_default()
+            .into_iter()
+            .map(|(t, x)| (t * s, x / a))
+            .collect()
+    };
+    let (a, b) = (scaled(small, 0.146), scaled(large, 14.6));
+    let mut worst: Option<f64> = None;
+    for &(t, z) in &b {
+        let k = a.partition_point(|(s, _)| *s < t);
+        if k == 0 || k >= a.len() {
+            continue;
+        }
+        let ((t0, z0), (t1, z1)) = (a[k - 1], a[k]);
+        let zi = z0 + (t - t0) / (t1 - t0) * (z1 - z0);
+        worst = Some(worst.unwrap_or(0.0).max((zi - z).abs()));
+    }
+    worst
+}
+
+/// Runs the suite into `out` and writes `out/stability.md`.
+pub fn stability(
+    quick: bool,
+    out: &Path,
+    on_start: &mut dyn FnMut(usize, usize, &str),
+    progress: &mut (dyn FnMut(f64, f64) + Send),
+) -> Result<PathBuf, CliError> {
+    std::fs::create_dir_all(out).map_err(|e| CliError::Input(format!("{}: {e}", out.display())))?;
+    let list = cases(quick);
+    let mut md = String::from("# Ressac stability suite\n\n");
+    let _ = writeln!(md, "Each case either completes with bounded results or stops with a diagnosis. Energy drift: change of Σ ½ m v² − m g·x over the run, relative to Σ m g H (H the tank height); leakage: the largest number of fluid particles found outside the tank at a gauge time.\n");
+    let _ = writeln!(md, "| case | purpose | outcome | max density variation | energy drift | leakage | wall time (s) | warnings |\n|---|---|---|---|---|---|---|---|");
+    for (k, c) in list.iter().enumerate() {
+        on_start(k, list.len(), &c.name);
+        let dir = out.join(&c.name);
+        let result = run_text(scene(c.scene), &c.overrides, &dir, progress);
+        let summary: Option<Value> = std::fs::read_to_string(dir.join("summary.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok());
+        let outcome = match &result {
+            Ok(_) => "completed".to_string(),
+            Err(e) => format!("stopped: {}", e.to_string().replace('|', "/")),
+        };
+        let get = |path: &[&str]| -> String {
+            let mut v = summary.as_ref();
+            for p in path {
+                v = v.and_then(|x| x.get(*p));
+            }
+            match v {
+                Some(Value::Number(n)) => format!("{:.3e}", n.as_f64().unwrap_or(0.0)),
+                Some(other) => other.to_string(),
+                None => "–".into(),
+            }
+        };
+        let warnings = summary
+            .as_ref()
+            .and_then(|s| s.get("warnings"))
+            .and_then(|w| w.as_array())
+            .map(|w| {
+                w.iter()
+                    .filter_map(|x| x.as_str())
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            })
+            .unwrap_or_default();
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            c.name,
+            c.purpose,
+            outcome,
+            get(&["diagnostics", "max_density_variation"]),
+            get(&["diagnostics", "energy_drift"]),
+            get(&["diagnostics", "max_particles_outside_tank"]),
+            get(&["wall_time_s"]),
+            warnings.replace('|', "/")
+        );
+    }
+    if let Some(d) = froude_difference(&out.join("scale_small"), &out.join("scale_large")) {
+        let _ = writeln!(md, "\nFroude similarity: the largest difference of Z(T) between a = 0.146 m and a = 14.6 m (same particles per a) is {d:.4} (target ≤ 0.02).");
+    }
+    let path = out.join("stability.md");
+    std::fs::write(&path, md).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+    Ok(path)
+}
