@@ -6,7 +6,7 @@
 use ressac_core::Scene;
 
 #[test]
-fn a_scene_naming_plugins_of_an_unlinked_crate_lists_the_registered_names() {
+fn plugins_of_an_unlinked_crate_are_unknown_names() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/custom.toml");
     let text = std::fs::read_to_string(path).unwrap();
     // Ressac's own scene without this crate's `[[pair_passes]]` extension.
