@@ -395,3 +395,24 @@ pub trait ExtraPairPass<V: Vector>: Send + Sync {
     /// Adds to dv/dt and dρ/dt of fluid particles.
     fn add(&self, input: &PassInput<V>, support_radius: f64, output: &mut PassOutput<V>);
 }
+
+/// An extra pair pass named in a scene file (`[[pair_passes]] type = "..."`). It is built
+/// with the scene's interaction-pass parameters and attached before the first evaluation.
+#[typetag::serde(tag = "type")]
+pub trait PairPassPlugin: std::fmt::Debug + Send + Sync {
+    /// The 2D pass; an error here stops the run before any computation.
+    fn build_2d(
+        &self,
+        spec: &ForceSpec,
+    ) -> Result<Box<dyn ExtraPairPass<glam::DVec2>>, crate::SceneError>;
+    /// The 3D pass.
+    fn build_3d(
+        &self,
+        _spec: &ForceSpec,
+    ) -> Result<Box<dyn ExtraPairPass<glam::DVec3>>, crate::SceneError> {
+        Err(crate::SceneError::Plugin {
+            plugin: format!("{self:?}"),
+            reason: "not available in 3D".into(),
+        })
+    }
+}

@@ -64,6 +64,9 @@ pub struct Scene {
     /// Optional periodic density re-initialisation.
     #[serde(default)]
     pub density_filter: Option<DensityFilter>,
+    /// User pair passes run after the fused interaction pass.
+    #[serde(default)]
+    pub pair_passes: Vec<Box<dyn crate::force::PairPassPlugin>>,
     /// Run control.
     pub run: RunControl,
     /// Gauges, one column each in `gauges.csv`.
@@ -667,22 +670,35 @@ impl Scene {
 
     /// Builds the 2D simulation. The scene must have `dimension = 2`.
     pub fn build_2d(&self) -> Result<Simulation<DVec2>, SceneError> {
-        let force = self.kernel.force_model_2d(&self.force_spec());
+        let spec = self.force_spec();
+        let force = self.kernel.force_model_2d(&spec);
         let wall = self.wall.build_2d()?;
-        self.build_with(force, wall)
+        let passes = self
+            .pair_passes
+            .iter()
+            .map(|p| p.build_2d(&spec))
+            .collect::<Result<_, _>>()?;
+        self.build_with(force, wall, passes)
     }
 
     /// Builds the 3D simulation. The scene must have `dimension = 3`.
     pub fn build_3d(&self) -> Result<Simulation<DVec3>, SceneError> {
-        let force = self.kernel.force_model_3d(&self.force_spec());
+        let spec = self.force_spec();
+        let force = self.kernel.force_model_3d(&spec);
         let wall = self.wall.build_3d()?;
-        self.build_with(force, wall)
+        let passes = self
+            .pair_passes
+            .iter()
+            .map(|p| p.build_3d(&spec))
+            .collect::<Result<_, _>>()?;
+        self.build_with(force, wall, passes)
     }
 
     fn build_with<V: Vector>(
         &self,
         force: Box<dyn crate::force::ForceModel<V>>,
         wall: Box<dyn crate::wall::WallModel<V>>,
+        extra_passes: Vec<Box<dyn crate::force::ExtraPairPass<V>>>,
     ) -> Result<Simulation<V>, SceneError> {
         if self.dimension != V::DIM {
             return Err(SceneError::invalid(
@@ -749,7 +765,7 @@ impl Scene {
             density_band: self.run.density_band,
             density_filter: self.density_filter,
         };
-        let system = SphSystem::new(
+        let mut system = SphSystem::new(
             particles,
             grid,
             force,
@@ -759,13 +775,15 @@ impl Scene {
             self.tank.frame,
             parameters,
         );
+        system.extra_passes = extra_passes;
         Simulation::new(system, integrator).map_err(|e| SceneError::Plugin {
             plugin: "initial state".into(),
             reason: e.to_string(),
         })
     }
 
-    /// Fluid particles on a lattice of spacing dx inside each water block, with hydrostatic
+    /// Fluid particles on a lattice that fills each water block exactly (spacing within a few
+    /// per cent of dx on each axis), with hydrostatic
     /// pressure below the block's top and density from the inverse EOS (mass ρ dx^d); wall
     /// particles in `wall_layers` layers outside the tank's inner box and filling the
     /// obstacles.
@@ -783,11 +801,13 @@ impl Scene {
         let mut particles = Particles::default();
         for block in &self.fluid {
             let top = block.max[up];
-            lattice(&block.min, &block.max, dx, |x: V| {
+            let mut points = Vec::new();
+            let cell = fitted_lattice(&block.min, &block.max, dx, |x: V| points.push(x));
+            for x in points {
                 let p = rho0 * g * (top - x.vertical());
                 let rho = eos.density(p);
-                particles.push(x, V::ZERO, rho, rho * volume, FLUID_BODY);
-            });
+                particles.push(x, V::ZERO, rho, rho * cell, FLUID_BODY);
+            }
         }
         // Hydrostatic density of a wall particle: below the top of the nearest water column.
         let water_top = |x: V| -> f64 {
@@ -812,28 +832,47 @@ impl Scene {
                 rho0
             }
         };
-        let layers = self.wall_layers() as f64;
+        // Wall particles: per axis, `layers` coordinates outside each face at (k + ½) dx,
+        // and the interior coordinates of a lattice fitted to the tank; every combination
+        // with at least one outside coordinate is a wall particle (no layers above an open
+        // top).
+        let layers = self.wall_layers();
         let size = &self.tank.size;
-        let lower: Vec<f64> = (0..d).map(|_| -layers * dx).collect();
-        let upper: Vec<f64> = (0..d)
+        let axes: Vec<Vec<(f64, bool)>> = (0..d)
             .map(|a| {
-                if a == up && !self.tank.roof {
-                    size[a]
-                } else {
-                    size[a] + layers * dx
+                let count = (size[a] / dx).round().max(1.0) as usize;
+                let step = size[a] / count as f64;
+                let mut c: Vec<(f64, bool)> = (0..layers)
+                    .rev()
+                    .map(|k| (-(k as f64 + 0.5) * dx, true))
+                    .collect();
+                c.extend((0..count).map(|k| ((k as f64 + 0.5) * step, false)));
+                if a != up || self.tank.roof {
+                    c.extend((0..layers).map(|k| (size[a] + (k as f64 + 0.5) * dx, true)));
                 }
+                c
             })
             .collect();
-        let inside = |x: V| (0..d).all(|a| x.component(a) > 0.0 && x.component(a) < size[a]);
-        lattice(&lower, &upper, dx, |x: V| {
-            if !inside(x) {
+        let total: usize = axes.iter().map(Vec::len).product();
+        for flat in 0..total {
+            let mut rest = flat;
+            let mut outside = false;
+            let x = V::from_fn(|a| {
+                let (coordinate, out) = axes[a][rest % axes[a].len()];
+                rest /= axes[a].len();
+                outside |= out;
+                coordinate
+            });
+            if outside {
                 particles.push(x, V::ZERO, wall_density(x), rho0 * volume, 0);
             }
-        });
+        }
         for (k, block) in self.obstacles.iter().enumerate() {
-            lattice(&block.min, &block.max, dx, |x: V| {
-                particles.push(x, V::ZERO, wall_density(x), rho0 * volume, 1 + k as u16);
-            });
+            let mut points = Vec::new();
+            let cell = fitted_lattice(&block.min, &block.max, dx, |x: V| points.push(x));
+            for x in points {
+                particles.push(x, V::ZERO, wall_density(x), rho0 * cell, 1 + k as u16);
+            }
         }
         if tank_moves {
             particles.anchor = particles.position[particles.fluid_count..].to_vec();
@@ -842,19 +881,34 @@ impl Scene {
     }
 }
 
-/// Calls `visit` at `min + (k + ½) dx` for every lattice point inside the box.
-fn lattice<V: Vector>(min: &[f64], max: &[f64], dx: f64, mut visit: impl FnMut(V)) {
+/// A lattice that fills the box exactly: `round(extent / dx)` points per axis at the
+/// spacing `extent / count` (within a few per cent of dx), so a water block has exactly
+/// its depth. Returns the cell volume.
+fn fitted_lattice<V: Vector>(min: &[f64], max: &[f64], dx: f64, visit: impl FnMut(V)) -> f64 {
     let d = V::DIM;
     let counts: Vec<usize> = (0..d)
-        .map(|a| (((max[a] - min[a]) / dx) + 1e-6).floor().max(0.0) as usize)
+        .map(|a| ((max[a] - min[a]) / dx).round().max(1.0) as usize)
         .collect();
+    let spacing: Vec<f64> = (0..d)
+        .map(|a| (max[a] - min[a]) / counts[a] as f64)
+        .collect();
+    lattice_with(min, &counts, &spacing, visit);
+    spacing.iter().product()
+}
+
+fn lattice_with<V: Vector>(
+    min: &[f64],
+    counts: &[usize],
+    spacing: &[f64],
+    mut visit: impl FnMut(V),
+) {
     let total: usize = counts.iter().product();
     for flat in 0..total {
         let mut rest = flat;
         let x = V::from_fn(|a| {
             let k = rest % counts[a];
             rest /= counts[a];
-            min[a] + (k as f64 + 0.5) * dx
+            min[a] + (k as f64 + 0.5) * spacing[a]
         });
         visit(x);
     }

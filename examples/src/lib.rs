@@ -111,7 +111,7 @@ pub fn run_text(
             let reference = scene.water.first().map(|w| CaseReference {
                 case: scene.case.name().to_string(),
                 column_width: w.x_max - w.x_min,
-                tank_width: scene.tank.width,
+                tank_width: scene.obstacle.first().map_or(scene.tank.width, |o| o.x_min),
                 gravity: scene.fluids.gravity.abs(),
             });
             add_errors(&mut summary, out, reference.as_ref())?;
@@ -130,7 +130,8 @@ pub struct CaseReference {
     pub case: String,
     /// Dam-break column width a, m.
     pub column_width: f64,
-    /// Tank width, m.
+    /// The front is compared with Martin & Moyce up to this abscissa (the right wall, or
+    /// the obstacle's left face), m.
     pub tank_width: f64,
     /// |g|.
     pub gravity: f64,
@@ -142,7 +143,10 @@ fn case_reference(scene: &Scene) -> Option<CaseReference> {
     Some(CaseReference {
         case,
         column_width,
-        tank_width: scene.tank.size[0],
+        tank_width: scene
+            .obstacles
+            .first()
+            .map_or(scene.tank.size[0], |o| o.min[0]),
         gravity: scene.gravity_magnitude(),
     })
 }

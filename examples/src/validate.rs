@@ -119,8 +119,8 @@ pub fn matrix(mode: Mode) -> Vec<RunSpec> {
             0.6,
             vec![20, 40, 81],
             2.0,
-            vec![20, 40, 80],
-            vec![(40, 20), (80, 40), (160, 80)],
+            vec![16, 32, 64],
+            vec![(32, 16), (64, 32), (128, 64)],
         ),
         Mode::Full => (
             vec![20, 40, 80],
@@ -326,7 +326,13 @@ fn compute_case_errors(results: &mut [RunResult]) {
         let table = gauges_of(r);
         let mut e = serde_json::Map::new();
         if r.spec.case != "sloshing" {
-            if let Some(f) = metrics::front_error(&table.series("x_front"), a, 9.81, 4.0 * a) {
+            // The obstacle case's front is compared with Martin & Moyce up to the obstacle.
+            let limit = if r.spec.case == "obstacle" {
+                0.292
+            } else {
+                4.0 * a
+            };
+            if let Some(f) = metrics::front_error(&table.series("x_front"), a, 9.81, limit) {
                 e.insert("front_rms_raw".into(), f.raw.into());
                 e.insert("front_rms_shifted".into(), f.shifted.into());
                 e.insert("front_shift".into(), f.shift.into());
@@ -418,7 +424,7 @@ fn write_report(
     let _ = writeln!(md, "## Error definitions\n");
     let _ = writeln!(md, "- **Dam-break front** (cases 2 and 3): for each Martin & Moyce (1952) Table 2 station `Z_i = x_front/a` inside the tank, the simulated arrival time is the first time `x_front` reaches `Z_i a` (linear interpolation between gauge rows), in units of `T = t sqrt(2g/a)`. *Raw*: RMS of `T_sim − T_exp`. *Shifted*: RMS after removing the best constant shift (the mean difference, also given), which absorbs the gate-opening delay of the experiment. Martin & Moyce's front lags simulations (the gate takes time to open), so a negative shift is expected.");
     let _ = writeln!(md, "- **Sloshing** (case 1): RMS of the `y_left`, `y_right` differences against the finest VOF run over 0 ≤ t ≤ min(3.5 s, end), divided by the water depth 0.12 m; first roof contact time.");
-    let _ = writeln!(md, "- **Obstacle** (case 3): the front error, and the RMS of `h_left`, `h_right` against the finest VOF run divided by the column height 2a.");
+    let _ = writeln!(md, "- **Obstacle** (case 3): the front error over the stations before the obstacle (Z < 2), and the RMS of `h_left`, `h_right` against the finest VOF run divided by the column height 2a.");
     let _ = writeln!(md, "- **Mass error**: relative change of the total water mass. **Observed order**: `log2(e_k / e_(k+1))` between successive resolutions (each doubles the last).");
     let _ = writeln!(md, "- Not yet computed: the obstacle case's symmetric difference of wet regions (the run folders keep the profiles).\n");
     if mode == Mode::Quick {
