@@ -169,7 +169,8 @@ impl<V: Vector> WallModel<V> for RepulsiveWall {
 
 /// Generalised wall particles (Adami, Hu & Adams 2012, J. Comput. Phys. 231, eq. 27):
 /// `p_w = (Σ_f p_f W_wf + (g − a_w)·Σ_f ρ_f (x_w − x_f) W_wf) / Σ_f W_wf`, `ρ_w = ρ(p_w)`
-/// from the inverse EOS. The continuity equation sees the wall's own velocity; no-slip walls
+/// from the inverse EOS, with `p_w` clamped at zero (a wall never pulls the fluid). The
+/// continuity equation sees the wall's own velocity; no-slip walls
 /// use the extrapolated velocity `v_w = 2 v_wall − Σ_f v_f W_wf / Σ_f W_wf` in the viscous
 /// term only; free-slip walls have no viscous interaction. Wall particles without fluid
 /// neighbours keep ρ0 and p = 0.
@@ -237,7 +238,9 @@ impl<V: Vector> WallModel<V> for GeneralisedWall {
                 });
                 *v = own_velocity;
                 if sum_w > 0.0 {
-                    *p = (sum_p + hydro) / sum_w;
+                    // Clamped at zero: a wall never pulls the fluid (free-surface flows; a
+                    // pressure below −B would also leave the inverse Tait law undefined).
+                    *p = ((sum_p + hydro) / sum_w).max(0.0);
                     *rho = eos.density(*p);
                     *viscous_v = if free_slip {
                         own_velocity

@@ -64,6 +64,9 @@ pub struct Scene {
     /// Optional periodic density re-initialisation.
     #[serde(default)]
     pub density_filter: Option<DensityFilter>,
+    /// Optional particle shifting.
+    #[serde(default)]
+    pub particle_shifting: Option<crate::simulation::ParticleShifting>,
     /// User pair passes run after the fused interaction pass.
     #[serde(default)]
     pub pair_passes: Vec<Box<dyn crate::force::PairPassPlugin>>,
@@ -543,6 +546,14 @@ impl Scene {
                 "must be at least 1 step",
             ));
         }
+        if let Some(crate::simulation::ParticleShifting::Fickian {
+            coefficient,
+            max_fraction,
+        }) = self.particle_shifting
+        {
+            positive("particle_shifting.coefficient", coefficient)?;
+            positive("particle_shifting.max_fraction", max_fraction)?;
+        }
         positive("run.end_time", self.run.end_time)?;
         if !(self.run.cfl > 0.0 && self.run.cfl <= 1.0) {
             return Err(SceneError::invalid(
@@ -764,6 +775,7 @@ impl Scene {
             gravity: self.physics.gravity.clone(),
             density_band: self.run.density_band,
             density_filter: self.density_filter,
+            particle_shifting: self.particle_shifting,
         };
         let mut system = SphSystem::new(
             particles,

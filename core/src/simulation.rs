@@ -41,6 +41,33 @@ pub enum DensityFilter {
     },
 }
 
+/// Particle shifting: small position corrections that keep the particle distribution
+/// uniform (against the clumping of the tensile instability and the voids of violent
+/// flows).
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(tag = "type", deny_unknown_fields)]
+pub enum ParticleShifting {
+    /// Fickian shifting (Lind et al. 2012, J. Comput. Phys. 231) with the diffusion
+    /// coefficient of Skillen et al. (2013, Comput. Methods Appl. Mech. Eng. 265):
+    /// `δx_i = −A h |v_i| dt ∇C_i`, `∇C_i = Σ_j V_j ∇_i W_ij` over fluid and wall neighbours,
+    /// limited to `max_fraction · dx` per step and switched off near the free surface
+    /// (`C_i < 0.9` of the full-support value), where it would push particles out.
+    Fickian {
+        /// A (Skillen et al. use 2).
+        #[serde(default = "default_shift_coefficient")]
+        coefficient: f64,
+        /// Largest shift per step as a fraction of dx.
+        #[serde(default = "default_shift_fraction")]
+        max_fraction: f64,
+    },
+}
+fn default_shift_coefficient() -> f64 {
+    2.0
+}
+fn default_shift_fraction() -> f64 {
+    0.1
+}
+
 /// Fixed numerical parameters of a run.
 #[derive(Clone, Debug)]
 pub struct SimParameters {
@@ -64,6 +91,8 @@ pub struct SimParameters {
     pub density_band: f64,
     /// Optional density re-initialisation.
     pub density_filter: Option<DensityFilter>,
+    /// Optional particle shifting.
+    pub particle_shifting: Option<ParticleShifting>,
 }
 
 /// Which criterion bound the time step, and how often.
@@ -384,6 +413,7 @@ pub struct Simulation<V: Vector> {
     sort_cells: Vec<u32>,
     sort_order: Vec<u32>,
     filtered: Vec<f64>,
+    shifts: Vec<V>,
     reference_dt: f64,
 }
 
@@ -414,6 +444,7 @@ impl<V: Vector> Simulation<V> {
             sort_cells: cells,
             sort_order: order,
             filtered: Vec::new(),
+            shifts: Vec::new(),
             reference_dt: 0.0,
         };
         sim.reference_dt = sim.adaptive_time_step().0;
@@ -508,6 +539,13 @@ impl<V: Vector> Simulation<V> {
         self.integrator.step(&mut self.system, self.time, dt)?;
         self.time += dt;
         self.step += 1;
+        if let Some(ParticleShifting::Fickian {
+            coefficient,
+            max_fraction,
+        }) = self.system.parameters.particle_shifting
+        {
+            self.shift_particles(coefficient, max_fraction, dt);
+        }
         if let Some(DensityFilter::Shepard { interval }) = self.system.parameters.density_filter {
             if interval > 0 && self.step.is_multiple_of(interval) {
                 self.shepard_filter();
@@ -556,6 +594,65 @@ impl<V: Vector> Simulation<V> {
             });
         system.particles.density[..nf].copy_from_slice(&self.filtered);
         system.derivatives_current = false;
+    }
+
+    /// Applies Fickian particle shifting to the fluid positions. The stored derivatives are
+    /// kept: the shifts are a small fraction of dx, below the accuracy of the step.
+    fn shift_particles(&mut self, coefficient: f64, max_fraction: f64, dt: f64) {
+        let system = &mut self.system;
+        let p = &system.particles;
+        let nf = p.fluid_count;
+        let radius = system.force.support_radius();
+        let r2 = radius * radius;
+        let h = system.parameters.smoothing_length;
+        let dx = system.parameters.spacing;
+        let force = &*system.force;
+        let grid = &system.grid;
+        // ∇_i W_ij = W'(r) (x_i − x_j)/r, by a central difference of the kernel (one pass of
+        // a rarely used option does not justify another monomorphised loop).
+        let eps = 1e-6 * h;
+        let gradient_factor = |r: f64| {
+            if r <= eps {
+                0.0
+            } else {
+                (force.kernel_value(r + eps) - force.kernel_value(r - eps)) / (2.0 * eps * r)
+            }
+        };
+        self.shifts.resize(nf, V::ZERO);
+        self.shifts
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(crate::force::MIN_CHUNK)
+            .for_each(|(i, shift)| {
+                let x = p.position[i];
+                let mut concentration = force.kernel_value(0.0) * p.mass[i] / p.density[i];
+                let mut gradient = V::ZERO;
+                for set in [ParticleSet::Fluid, ParticleSet::Boundary] {
+                    grid.for_each_neighbour(x, &p.position, r2, set, |j, d, d2| {
+                        if j == i {
+                            return;
+                        }
+                        let r = d2.sqrt();
+                        let volume = p.mass[j] / p.density[j];
+                        concentration += volume * force.kernel_value(r);
+                        gradient += d * (volume * gradient_factor(r));
+                    });
+                }
+                *shift = if concentration < 0.9 {
+                    V::ZERO
+                } else {
+                    let mut s = gradient * (-coefficient * h * p.velocity[i].norm() * dt);
+                    let limit = max_fraction * dx;
+                    let n = s.norm();
+                    if n > limit {
+                        s = s * (limit / n);
+                    }
+                    s
+                };
+            });
+        for (x, s) in system.particles.position[..nf].iter_mut().zip(&self.shifts) {
+            *x += *s;
+        }
     }
 
     /// Checks for non-finite values and densities outside the band around ρ0.

@@ -178,6 +178,15 @@ pub fn cases(quick: bool) -> Vec<StabilityCase> {
         ]),
     ));
     list.push(case(
+        "no_stabilisation_plus_shifting",
+        "the same with Fickian particle shifting only",
+        "dam_break.toml",
+        &db(&[
+            "viscosity.type=\"None\"",
+            "particle_shifting.type=\"Fickian\"",
+        ]),
+    ));
+    list.push(case(
         "no_stabilisation_plus_shepard",
         "the same with a Shepard density filter every 30 steps only",
         "dam_break.toml",
