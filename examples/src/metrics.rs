@@ -170,7 +170,7 @@ mod tests {
         let (a, g): (f64, f64) = (0.146, 9.81);
         let scale = (2.0 * g / a).sqrt();
         // A piecewise-linear front through the Martin & Moyce points, sampled finely.
-        let mut pts = vec![(0.0, 1.0)];
+        let mut pts = vec![(1.0, 0.0)]; // (Z, T): the column face at T = 0
         pts.extend(martin_moyce());
         let series: Vec<(f64, f64)> = (0..4000)
             .map(|k| {
