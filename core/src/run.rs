@@ -165,6 +165,12 @@ fn drive<V: Vector>(
     let eps = 1e-9 * end.max(1.0);
     let started = Instant::now();
     let mut failure = None;
+    // A tank that does not move (or moves by zero) injects no energy.
+    let forced = scene
+        .tank
+        .motion
+        .as_ref()
+        .is_some_and(|m| crate::scene::motion_reach(&**m, end) > 0.0);
     loop {
         // Outputs due at the current time.
         let output_start = Instant::now();
@@ -183,7 +189,7 @@ fn drive<V: Vector>(
                 gauge_k += 1;
                 // Without a driving motion the mechanical energy can only fall: growth beyond
                 // 5 % of Σ m g H is an instability.
-                if scene.tank.motion.is_none() && diagnostics.energy_drift > 0.05 {
+                if !forced && diagnostics.energy_drift > 0.05 {
                     failure = Some(RunError {
                         step: sim.step,
                         time: sim.time,

@@ -935,7 +935,7 @@ fn boxes_overlap(a: &Block, b: &Block) -> bool {
 }
 
 /// Largest displacement of a motion over [0, end], sampled.
-fn motion_reach(motion: &dyn Motion, end: f64) -> f64 {
+pub fn motion_reach(motion: &dyn Motion, end: f64) -> f64 {
     (0..=2000)
         .map(|k| {
             let d = motion.displacement(end * k as f64 / 2000.0);

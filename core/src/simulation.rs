@@ -701,6 +701,20 @@ impl<V: Vector> Simulation<V> {
                     ),
                 )
             };
+            let mut reason = reason;
+            if let Some(dt) = self.system.parameters.fixed_time_step {
+                let signal = self
+                    .system
+                    .last_stats
+                    .max_signal_speed
+                    .max(self.system.parameters.reference_sound_speed);
+                let limit = self.system.parameters.smoothing_length / signal;
+                if dt > limit {
+                    reason = format!(
+                        "the fixed time step dt = {dt:.3e} s is above the CFL limit h/(c + |μ|) = {limit:.3e} s; {reason}"
+                    );
+                }
+            }
             return Err(RunError {
                 step: self.step,
                 time: self.time,

@@ -71,43 +71,47 @@ pub fn cases(quick: bool) -> Vec<StabilityCase> {
         o.extend_from_slice(extra);
         o
     }
-    let mut list = vec![
-        case(
-            "still_water_dynamic_boundary",
-            "sloshing tank at rest: speed < 1 % sqrt(gh), floor pressure within 2 %, no leakage",
-            "sloshing.toml",
-            &[
-                "tank.motion.terms=[]",
-                still_end,
-                "output.vtk_interval=0",
-                "integrator.type=\"Symplectic\"",
-            ],
-        ),
-        case(
-            "still_water_generalised_wall",
-            "same, generalised wall particles",
-            "sloshing.toml",
-            &[
-                "tank.motion.terms=[]",
-                still_end,
-                "output.vtk_interval=0",
-                "integrator.type=\"Symplectic\"",
-                "wall.type=\"GeneralisedWall\"",
-            ],
-        ),
-        case(
-            "still_water_repulsive_wall",
-            "same, repulsive wall",
-            "sloshing.toml",
-            &[
-                "tank.motion.terms=[]",
-                still_end,
-                "output.vtk_interval=0",
-                "integrator.type=\"Symplectic\"",
-                "wall.type=\"RepulsiveWall\"",
-            ],
-        ),
-    ];
+    let still = |wall: &str, extra: &[&str]| -> Vec<String> {
+        let mut o: Vec<String> = [
+            "tank.motion.terms=[]",
+            still_end,
+            "output.vtk_interval=0",
+            "output.surface_times=[]",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        o.push(format!("wall.type=\"{wall}\""));
+        o.extend(extra.iter().map(|s| s.to_string()));
+        o
+    };
+    let mut list = Vec::new();
+    for (name, wall) in [
+        ("still_water_dynamic_boundary", "DynamicBoundary"),
+        ("still_water_generalised_wall", "GeneralisedWall"),
+        ("still_water_repulsive_wall", "RepulsiveWall"),
+    ] {
+        list.push(StabilityCase {
+            name: name.into(),
+            purpose: "sloshing tank at rest, paper scheme: speed < 1 % sqrt(gh), floor pressure within 2 %, no leakage",
+            scene: "sloshing.toml",
+            overrides: still(wall, &[]),
+        });
+    }
+    let mut ressac_still = still("GeneralisedWall", &[]);
+    ressac_still.extend(RESSAC.iter().map(|s| s.to_string()));
+    list.push(StabilityCase {
+        name: "still_water_ressac_set".into(),
+        purpose: "sloshing tank at rest, Ressac's default set",
+        scene: "sloshing.toml",
+        overrides: ressac_still,
+    });
+    list.push(StabilityCase {
+        name: "still_water_symplectic_without_diffusion".into(),
+        purpose: "at rest with the one-evaluation symplectic scheme and no density diffusion",
+        scene: "sloshing.toml",
+        overrides: still("DynamicBoundary", &["integrator.type=\"Symplectic\""]),
+    });
     for factor in [10, 20, 40, 80] {
         let f = format!("physics.sound_speed_factor={factor}");
         let mut o = db(&[]);
