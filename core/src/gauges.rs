@@ -302,6 +302,31 @@ impl<V: Vector> Gauge<V> for RoofContact {
 }
 generic_gauge_plugin!(RoofContact, "RoofContact");
 
+/// Largest fluid speed `max_i |v_i|` in the laboratory frame, m/s.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaxSpeed {
+    /// Column name.
+    pub name: String,
+}
+impl MaxSpeed {
+    fn check(&self, _dimension: usize) -> Result<(), SceneError> {
+        Ok(())
+    }
+}
+impl<V: Vector> Gauge<V> for MaxSpeed {
+    fn measure(&mut self, view: &GaugeView<V>) -> Option<f64> {
+        let p = view.particles;
+        Some(
+            p.velocity[..p.fluid_count]
+                .iter()
+                .map(|v| v.norm())
+                .fold(0.0, f64::max),
+        )
+    }
+}
+generic_gauge_plugin!(MaxSpeed, "MaxSpeed");
+
 /// Total mass of the fluid particles, kg (kg/m in 2D).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
