@@ -162,19 +162,9 @@ impl<V: Vector> Particles<V> {
     }
 }
 
-/// Gathers `data[order[k]]` into slot k, through `scratch` (in parallel for large sets; the
-/// result does not depend on the thread count).
-fn permute_slice<T: Copy + Send + Sync>(data: &mut [T], order: &[u32], scratch: &mut Vec<T>) {
-    use rayon::prelude::*;
+/// Gathers `data[order[k]]` into slot k, through `scratch`.
+fn permute_slice<T: Copy>(data: &mut [T], order: &[u32], scratch: &mut Vec<T>) {
     scratch.clear();
-    if order.len() >= 16_384 {
-        let source: &[T] = data;
-        scratch.par_extend(order.par_iter().map(|&k| source[k as usize]));
-        data.par_iter_mut()
-            .zip(scratch.par_iter())
-            .for_each(|(d, s)| *d = *s);
-    } else {
-        scratch.extend(order.iter().map(|&k| data[k as usize]));
-        data.copy_from_slice(scratch);
-    }
+    scratch.extend(order.iter().map(|&k| data[k as usize]));
+    data.copy_from_slice(scratch);
 }
