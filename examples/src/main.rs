@@ -77,49 +77,76 @@ fn progress_bar(quiet: bool) -> ProgressBar {
     bar
 }
 
+/// Sets a run bar to simulated time t of `end`.
+fn show_time(bar: &ProgressBar, t: f64, end: f64) {
+    bar.set_position((1000.0 * t / end) as u64);
+    bar.set_message(format!("t = {t:.3} / {end} s"));
+}
+
+/// Two bars for a series of runs: the series (`label` k/n) and the current run.
+struct SeriesBars {
+    series: ProgressBar,
+    run: ProgressBar,
+}
+
+impl SeriesBars {
+    fn new(label: &str, quiet: bool) -> Self {
+        let multi = MultiProgress::new();
+        if quiet {
+            multi.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+        }
+        let series = multi.add(ProgressBar::new(0));
+        series.set_style(
+            ProgressStyle::with_template(&format!(
+                "[{{elapsed_precise}}] {label} {{pos}}/{{len}} {{bar:30}} {{msg}}"
+            ))
+            .expect("template"),
+        );
+        let run = multi.add(progress_bar(quiet));
+        Self { series, run }
+    }
+    fn start(&self, k: usize, n: usize, name: String) {
+        self.series.set_length(n as u64);
+        self.series.set_position(k as u64);
+        self.series.set_message(name);
+        self.run.set_position(0);
+        self.run.reset_eta();
+    }
+    fn finish(&self) {
+        self.run.finish_and_clear();
+        self.series.finish_and_clear();
+    }
+}
+
+/// Prints the report path, or the error.
+fn report_outcome(result: Result<PathBuf, CliError>) -> ExitCode {
+    match result {
+        Ok(report) => {
+            println!("report: {}", report.display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Stability { out, quick, quiet } => {
-            let multi = MultiProgress::new();
-            if quiet {
-                multi.set_draw_target(indicatif::ProgressDrawTarget::hidden());
-            }
-            let cases = multi.add(ProgressBar::new(0));
-            cases.set_style(
-                ProgressStyle::with_template(
-                    "[{elapsed_precise}] cases {pos}/{len} {bar:30} {msg}",
-                )
-                .expect("template"),
+            let bars = SeriesBars::new("cases", quiet);
+            let run_bar = bars.run.clone();
+            let mut update = move |t: f64, end: f64| show_time(&run_bar, t, end);
+            let result = ressac_examples::stability::stability(
+                quick,
+                &out,
+                &mut |k, n, name| bars.start(k, n, name.to_string()),
+                &mut update,
             );
-            let run_bar = multi.add(progress_bar(quiet));
-            let run_handle = run_bar.clone();
-            let mut on_start = |k: usize, n: usize, name: &str| {
-                cases.set_length(n as u64);
-                cases.set_position(k as u64);
-                cases.set_message(name.to_string());
-                run_handle.set_position(0);
-                run_handle.reset_eta();
-            };
-            let bar_handle = run_bar.clone();
-            let mut update = move |t: f64, end: f64| {
-                bar_handle.set_position((1000.0 * t / end) as u64);
-                bar_handle.set_message(format!("t = {t:.3} / {end} s"));
-            };
-            let result =
-                ressac_examples::stability::stability(quick, &out, &mut on_start, &mut update);
-            run_bar.finish_and_clear();
-            cases.finish_and_clear();
-            match result {
-                Ok(report) => {
-                    println!("report: {}", report.display());
-                    ExitCode::SUCCESS
-                }
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    ExitCode::from(2)
-                }
-            }
+            bars.finish();
+            report_outcome(result)
         }
         Command::Validate {
             quick: _,
@@ -128,42 +155,19 @@ fn main() -> ExitCode {
             quiet,
         } => {
             let mode = if full { Mode::Full } else { Mode::Quick };
-            let multi = MultiProgress::new();
-            if quiet {
-                multi.set_draw_target(indicatif::ProgressDrawTarget::hidden());
-            }
-            let matrix = multi.add(ProgressBar::new(0));
-            matrix.set_style(
-                ProgressStyle::with_template("[{elapsed_precise}] runs {pos}/{len} {bar:30} {msg}")
-                    .expect("template"),
+            let bars = SeriesBars::new("runs", quiet);
+            let run_bar = bars.run.clone();
+            let mut update = move |t: f64, end: f64| show_time(&run_bar, t, end);
+            let result = validate(
+                mode,
+                &out,
+                &mut |k, n, spec: &ressac_examples::validate::RunSpec| {
+                    bars.start(k, n, spec.folder())
+                },
+                &mut update,
             );
-            let run_bar = multi.add(progress_bar(quiet));
-            let run_handle = run_bar.clone();
-            let mut on_start = |k: usize, n: usize, spec: &ressac_examples::validate::RunSpec| {
-                matrix.set_length(n as u64);
-                matrix.set_position(k as u64);
-                matrix.set_message(spec.folder());
-                run_handle.set_position(0);
-                run_handle.reset_eta();
-            };
-            let bar_handle = run_bar.clone();
-            let mut update = move |t: f64, end: f64| {
-                bar_handle.set_position((1000.0 * t / end) as u64);
-                bar_handle.set_message(format!("t = {t:.3} / {end} s"));
-            };
-            let result = validate(mode, &out, &mut on_start, &mut update);
-            run_bar.finish_and_clear();
-            matrix.finish_and_clear();
-            match result {
-                Ok(report) => {
-                    println!("report: {}", report.display());
-                    ExitCode::SUCCESS
-                }
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    ExitCode::from(2)
-                }
-            }
+            bars.finish();
+            report_outcome(result)
         }
         Command::Run {
             scene,
@@ -173,10 +177,7 @@ fn main() -> ExitCode {
         } => {
             let bar = progress_bar(quiet);
             let bar_handle = bar.clone();
-            let mut update = move |t: f64, end: f64| {
-                bar_handle.set_position((1000.0 * t / end) as u64);
-                bar_handle.set_message(format!("t = {t:.3} / {end} s"));
-            };
+            let mut update = move |t: f64, end: f64| show_time(&bar_handle, t, end);
             let result = run_file(&scene, &overrides, &out, &mut update);
             bar.finish_and_clear();
             match result {

@@ -4,19 +4,11 @@
 //! time, plus the warnings each run raised.
 
 use crate::metrics::GaugeTable;
-use crate::validate::SCENES;
+use crate::validate::scene_text as scene;
 use crate::{run_text, CliError};
 use serde_json::Value;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-
-fn scene(name: &str) -> &'static str {
-    SCENES
-        .iter()
-        .find(|(n, _)| *n == name)
-        .map(|(_, t)| *t)
-        .expect("embedded scene")
-}
 
 /// One case of the suite.
 pub struct StabilityCase {

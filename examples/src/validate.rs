@@ -38,7 +38,8 @@ pub const SCENES: [(&str, &str); 6] = [
     ),
 ];
 
-fn scene_text(name: &str) -> &'static str {
+/// The embedded scene file `name`.
+pub fn scene_text(name: &str) -> &'static str {
     SCENES
         .iter()
         .find(|(n, _)| *n == name)
