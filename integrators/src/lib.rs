@@ -22,6 +22,12 @@ pub fn link() {}
 /// `v½ = v + dt/2 a(t)`, `x' = x + dt v½`, `ρ* = ρ + dt D(t)`; evaluate at `(x', v½, ρ*)`;
 /// `v' = v½ + dt/2 a`, `ρ' = ρ + dt/2 (D(t) + D)`. The derivatives of that evaluation start
 /// the next step, so a step costs one evaluation.
+///
+/// Known weakness: because the acceleration and the density rate come from one evaluation
+/// at `(x', v½, ρ*)`, the undamped acoustic mode (`ρ̇ = −ω v`, `v̇ = ω ρ`) grows by a factor
+/// `1 + O((ω dt)²)` per step (linear analysis: 1.0025 at ω dt = 0.1). Density diffusion or
+/// viscosity damps it (Ressac's default set runs still water quietly with δ-SPH); without
+/// either, use `PredictorCorrector`. The energy watchdog stops a run where it grows.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Symplectic {
