@@ -109,6 +109,8 @@ pub trait ForceModel<V: Vector>: Send + Sync {
     fn support_radius(&self) -> f64;
     /// `W(r)` of the pass's kernel (for gauges and diagnostics).
     fn kernel_value(&self, r: f64) -> f64;
+    /// `F(r)` of the pass's kernel, with `∇_i W_ij = F(r) (x_i − x_j)` (zero at r = 0).
+    fn kernel_gradient_factor(&self, r: f64) -> f64;
     /// Evaluates dv/dt and dρ/dt.
     fn evaluate(&self, input: &PassInput<V>, output: &mut PassOutput<V>) -> PassStats;
 }
@@ -346,6 +348,10 @@ where
 
     fn kernel_value(&self, r: f64) -> f64 {
         self.kernel.value(r)
+    }
+
+    fn kernel_gradient_factor(&self, r: f64) -> f64 {
+        self.kernel.gradient_factor(r)
     }
 
     fn evaluate(&self, input: &PassInput<V>, output: &mut PassOutput<V>) -> PassStats {

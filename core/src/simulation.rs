@@ -615,16 +615,6 @@ impl<V: Vector> Simulation<V> {
         let dx = system.parameters.spacing;
         let force = &*system.force;
         let grid = &system.grid;
-        // ∇_i W_ij = W'(r) (x_i − x_j)/r, by a central difference of the kernel (one pass of
-        // a rarely used option does not justify another monomorphised loop).
-        let eps = 1e-6 * h;
-        let gradient_factor = |r: f64| {
-            if r <= eps {
-                0.0
-            } else {
-                (force.kernel_value(r + eps) - force.kernel_value(r - eps)) / (2.0 * eps * r)
-            }
-        };
         self.shifts.resize(nf, V::ZERO);
         self.shifts
             .par_iter_mut()
@@ -642,7 +632,7 @@ impl<V: Vector> Simulation<V> {
                         let r = d2.sqrt();
                         let volume = p.mass[j] / p.density[j];
                         concentration += volume * force.kernel_value(r);
-                        gradient += d * (volume * gradient_factor(r));
+                        gradient += d * (volume * force.kernel_gradient_factor(r));
                     });
                 }
                 *shift = if concentration < 0.9 {

@@ -67,6 +67,31 @@ fn input(sim: &Simulation<DVec2>) -> PassInput<'_, DVec2> {
     }
 }
 
+/// Output buffers of the interaction pass, apart from the simulation's own.
+struct Buffers {
+    acceleration: Vec<DVec2>,
+    density_rate: Vec<f64>,
+    neighbours: Vec<u32>,
+}
+
+impl Buffers {
+    fn of(sim: &Simulation<DVec2>) -> Self {
+        let p = &sim.system.particles;
+        Self {
+            acceleration: p.acceleration.clone(),
+            density_rate: p.density_rate.clone(),
+            neighbours: p.neighbours.clone(),
+        }
+    }
+    fn output(&mut self) -> PassOutput<'_, DVec2> {
+        PassOutput {
+            acceleration: &mut self.acceleration,
+            density_rate: &mut self.density_rate,
+            neighbours: &mut self.neighbours,
+        }
+    }
+}
+
 fn benches(c: &mut Criterion) {
     let threads = rayon::current_num_threads();
     {
@@ -116,30 +141,15 @@ fn benches(c: &mut Criterion) {
                 }
 
                 // One pass, run-time selected (the scene's Box<dyn ForceModel>).
-                let mut acc = sim.system.particles.acceleration.clone();
-                let mut rate = sim.system.particles.density_rate.clone();
-                let mut nb = sim.system.particles.neighbours.clone();
-                let stats = sim.system.force.evaluate(
-                    &input(&sim),
-                    &mut PassOutput {
-                        acceleration: &mut acc,
-                        density_rate: &mut rate,
-                        neighbours: &mut nb,
-                    },
-                );
+                let mut buffers = Buffers::of(&sim);
+                let stats = sim
+                    .system
+                    .force
+                    .evaluate(&input(&sim), &mut buffers.output());
                 group.throughput(Throughput::Elements(particles));
                 group.bench_function(BenchmarkId::new("interaction_pass", &tag), |b| {
                     let inp = input(&sim);
-                    b.iter(|| {
-                        sim.system.force.evaluate(
-                            &inp,
-                            &mut PassOutput {
-                                acceleration: &mut acc,
-                                density_rate: &mut rate,
-                                neighbours: &mut nb,
-                            },
-                        )
-                    })
+                    b.iter(|| sim.system.force.evaluate(&inp, &mut buffers.output()))
                 });
                 let spec = scene.force_spec();
                 let static_pass = FusedPass {
@@ -161,27 +171,14 @@ fn benches(c: &mut Criterion) {
                         <FusedPass<_, _, _> as ForceModel<DVec2>>::evaluate(
                             &static_pass,
                             &inp,
-                            &mut PassOutput {
-                                acceleration: &mut acc,
-                                density_rate: &mut rate,
-                                neighbours: &mut nb,
-                            },
+                            &mut buffers.output(),
                         )
                     })
                 });
                 group.throughput(Throughput::Elements(stats.interactions));
                 group.bench_function(BenchmarkId::new("interaction_pass_pairs", &tag), |b| {
                     let inp = input(&sim);
-                    b.iter(|| {
-                        sim.system.force.evaluate(
-                            &inp,
-                            &mut PassOutput {
-                                acceleration: &mut acc,
-                                density_rate: &mut rate,
-                                neighbours: &mut nb,
-                            },
-                        )
-                    })
+                    b.iter(|| sim.system.force.evaluate(&inp, &mut buffers.output()))
                 });
 
                 group.throughput(Throughput::Elements(particles));

@@ -103,11 +103,7 @@ pub fn run_text(
             let mut vof_progress = |t: f64, end: f64| progress(t, end);
             ressac_vof::run(&scene, out, &mut vof_progress)
                 .map_err(|e| CliError::Stopped(e.to_string()))?;
-            let path = out.join("summary.json");
-            let text = std::fs::read_to_string(&path)
-                .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
-            let mut summary: Value = serde_json::from_str(&text)
-                .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+            let mut summary = read_summary(out)?;
             let reference = scene.water.first().map(|w| CaseReference {
                 case: scene.case.name().to_string(),
                 column_width: w.x_max - w.x_min,
@@ -149,6 +145,19 @@ fn case_reference(scene: &Scene) -> Option<CaseReference> {
             .map_or(scene.tank.size[0], |o| o.min[0]),
         gravity: scene.gravity_magnitude(),
     })
+}
+
+/// Reads a run folder's `summary.json`.
+pub fn read_summary(dir: &Path) -> Result<Value, CliError> {
+    let path = dir.join("summary.json");
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+    serde_json::from_str(&text).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))
+}
+
+/// Creates an output folder (and its parents).
+pub fn create_output_dir(dir: &Path) -> Result<(), CliError> {
+    std::fs::create_dir_all(dir).map_err(|e| CliError::Input(format!("{}: {e}", dir.display())))
 }
 
 /// Computes the case's errors from `gauges.csv` and writes them into `summary.json`.

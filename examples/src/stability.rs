@@ -279,7 +279,7 @@ pub fn stability(
     on_start: &mut dyn FnMut(usize, usize, &str),
     progress: &mut (dyn FnMut(f64, f64) + Send),
 ) -> Result<PathBuf, CliError> {
-    std::fs::create_dir_all(out).map_err(|e| CliError::Input(format!("{}: {e}", out.display())))?;
+    crate::create_output_dir(out)?;
     let list = cases(quick);
     let mut md = String::from("# Ressac stability suite\n\n");
     let _ = writeln!(md, "Each case either completes with bounded results or stops with a diagnosis. Energy drift: change of Σ ½ m v² − m g·x over the run, relative to Σ m g H (H the tank height); leakage: the largest number of fluid particles found outside the tank at a gauge time.\n");
@@ -288,9 +288,7 @@ pub fn stability(
         on_start(k, list.len(), &c.name);
         let dir = out.join(&c.name);
         let result = run_text(scene(c.scene), &c.overrides, &dir, progress);
-        let summary: Option<Value> = std::fs::read_to_string(dir.join("summary.json"))
-            .ok()
-            .and_then(|t| serde_json::from_str(&t).ok());
+        let summary: Option<Value> = crate::read_summary(&dir).ok();
         let outcome = match &result {
             Ok(_) => "completed".to_string(),
             Err(e) => format!("stopped: {}", e.to_string().replace('|', "/")),

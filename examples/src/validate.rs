@@ -245,7 +245,7 @@ pub fn validate(
     on_start: &mut dyn FnMut(usize, usize, &RunSpec),
     progress: &mut (dyn FnMut(f64, f64) + Send),
 ) -> Result<PathBuf, CliError> {
-    std::fs::create_dir_all(out).map_err(|e| CliError::Input(format!("{}: {e}", out.display())))?;
+    crate::create_output_dir(out)?;
     let specs = matrix(mode);
     let started = Instant::now();
     let mut results = Vec::new();
@@ -255,9 +255,7 @@ pub fn validate(
         let t0 = Instant::now();
         let outcome = run_text(scene_text(spec.scene), &spec.overrides, &dir, progress);
         let wall_time = t0.elapsed().as_secs_f64();
-        let summary = std::fs::read_to_string(dir.join("summary.json"))
-            .ok()
-            .and_then(|t| serde_json::from_str::<Value>(&t).ok());
+        let summary = crate::read_summary(&dir).ok();
         let failure = outcome.err().map(|e| e.to_string());
         results.push(RunResult {
             spec: spec.clone(),

@@ -100,6 +100,15 @@ impl Saved {
     }
 }
 
+/// `y = start + dt · (rate + other_rate)` elementwise; `other_rate` may be empty (then only
+/// `rate` counts).
+fn restart_from(y: &mut [f64], start: &[f64], rate: &[f64], other_rate: &[f64], dt: f64) {
+    for k in 0..y.len() {
+        let extra = other_rate.get(k).copied().unwrap_or(0.0);
+        y[k] = start[k] + dt * (rate[k] + extra);
+    }
+}
+
 fn copy_into(dst: &mut Vec<f64>, src: &[f64]) {
     dst.clear();
     dst.extend_from_slice(src);
@@ -134,15 +143,9 @@ impl Integrator for PredictorCorrector {
         system.evaluate(t + half)?;
         let s = system.state();
         let saved = &self.saved;
-        for k in 0..s.position.len() {
-            s.position[k] = saved.position[k] + dt * s.velocity[k];
-        }
-        for k in 0..s.velocity.len() {
-            s.velocity[k] = saved.velocity[k] + dt * s.acceleration[k];
-        }
-        for k in 0..s.density.len() {
-            s.density[k] = saved.density[k] + dt * s.density_rate[k];
-        }
+        restart_from(s.position, &saved.position, s.velocity, &[], dt);
+        restart_from(s.velocity, &saved.velocity, s.acceleration, &[], dt);
+        restart_from(s.density, &saved.density, s.density_rate, &[], dt);
         Ok(())
     }
 }
@@ -176,16 +179,28 @@ impl Integrator for RungeKutta2 {
         let s = system.state();
         let saved = &self.saved;
         let half = 0.5 * dt;
-        for k in 0..s.position.len() {
-            // The predicted velocity is the position derivative of the second stage.
-            s.position[k] = saved.position[k] + half * (saved.velocity[k] + s.velocity[k]);
-        }
-        for k in 0..s.velocity.len() {
-            s.velocity[k] = saved.velocity[k] + half * (saved.acceleration[k] + s.acceleration[k]);
-        }
-        for k in 0..s.density.len() {
-            s.density[k] = saved.density[k] + half * (saved.density_rate[k] + s.density_rate[k]);
-        }
+        // The predicted velocity is the position derivative of the second stage.
+        restart_from(
+            s.position,
+            &saved.position,
+            s.velocity,
+            &saved.velocity,
+            half,
+        );
+        restart_from(
+            s.velocity,
+            &saved.velocity,
+            s.acceleration,
+            &saved.acceleration,
+            half,
+        );
+        restart_from(
+            s.density,
+            &saved.density,
+            s.density_rate,
+            &saved.density_rate,
+            half,
+        );
         Ok(())
     }
 }
