@@ -64,7 +64,12 @@ impl RunFolder {
 
     /// Writes `surface_<t>.csv` (t with two decimals) with the given points.
     pub fn surface<V: Vector>(&self, t: f64, points: &[V]) -> Result<(), Error> {
-        let path = self.dir.join(format!("surface_{t:.2}.csv"));
+        self.points("surface", t, points)
+    }
+
+    /// Writes `<stem>_<t>.csv` (t with two decimals): the points' `x,y` (y the vertical).
+    pub fn points<V: Vector>(&self, stem: &str, t: f64, points: &[V]) -> Result<(), Error> {
+        let path = self.dir.join(format!("{stem}_{t:.2}.csv"));
         let mut text = String::from("x,y\n");
         for p in points {
             text.push_str(&format!("{:.6e},{:.6e}\n", p.component(0), p.vertical()));

@@ -204,6 +204,10 @@ fn drive<V: Vector>(
             }
             while surface_k < surface_times.len() && sim.time >= surface_times[surface_k] - eps {
                 folder.surface(surface_times[surface_k], &free_surface_points(&view, 0.75))?;
+                if scene.output.fluid_snapshots {
+                    let fluid = &sim.system.particles.position[..sim.system.particles.fluid_count];
+                    folder.points("fluid", surface_times[surface_k], fluid)?;
+                }
                 surface_k += 1;
             }
             if vtk_interval > 0.0 && sim.time >= vtk_k as f64 * vtk_interval - eps {

@@ -203,6 +203,11 @@ pub struct OutputSpec {
     /// Times of the free-surface profiles `surface_<t>.csv`, s.
     #[serde(default)]
     pub surface_times: Vec<f64>,
+    /// Also write the fluid particles' positions at each surface time, as `fluid_<t>.csv`
+    /// (`x,y`; each particle stands for a square of the particle spacing), for wet-region
+    /// comparisons with other runs.
+    #[serde(default)]
+    pub fluid_snapshots: bool,
 }
 
 /// The VTK fields a scene may ask for.

@@ -3,7 +3,7 @@
 use clap::{Parser, Subcommand};
 use indicatif::MultiProgress;
 use indicatif::{ProgressBar, ProgressStyle};
-use ressac_examples::validate::{validate, Mode};
+use ressac_examples::validate::{validate, Mode, ValidateOptions};
 use ressac_examples::{run_file, CliError};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -47,6 +47,16 @@ enum Command {
         /// Output folder (run folders and the report).
         #[arg(long)]
         out: PathBuf,
+        /// Worker threads of each SPH run (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Keep run folders that already hold the same run (`spec.json` and `summary.json`)
+        /// instead of running them again; the report uses their recorded wall times.
+        #[arg(long)]
+        reuse: bool,
+        /// Leave out the report's stability section.
+        #[arg(long)]
+        no_stability: bool,
         /// No progress bars.
         #[arg(long)]
         quiet: bool,
@@ -152,18 +162,22 @@ fn main() -> ExitCode {
             quick: _,
             full,
             out,
+            threads,
+            reuse,
+            no_stability,
             quiet,
         } => {
-            let mode = if full { Mode::Full } else { Mode::Quick };
+            let mut options = ValidateOptions::new(if full { Mode::Full } else { Mode::Quick });
+            options.threads = threads;
+            options.reuse = reuse;
+            options.stability = !no_stability;
             let bars = SeriesBars::new("runs", quiet);
             let run_bar = bars.run.clone();
             let mut update = move |t: f64, end: f64| show_time(&run_bar, t, end);
             let result = validate(
-                mode,
+                &options,
                 &out,
-                &mut |k, n, spec: &ressac_examples::validate::RunSpec| {
-                    bars.start(k, n, spec.folder())
-                },
+                &mut |k, n, name: &str| bars.start(k, n, name.to_string()),
                 &mut update,
             );
             bars.finish();

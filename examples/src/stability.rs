@@ -151,6 +151,43 @@ pub fn cases(quick: bool) -> Vec<StabilityCase> {
         ],
     ));
     list.push(case("violent_sloshing", "case 1 with A × 4: repeated roof impacts", "sloshing.toml", &["tank.motion.terms=[{ amplitude = 0.03, frequency = 1.598 }, { amplitude = -0.03, frequency = 1.307 }]", if quick { "run.end_time=2.5" } else { "run.end_time=4.0" }, "output.vtk_interval=0"]));
+    let violent = list
+        .iter()
+        .find(|c| c.name == "violent_sloshing")
+        .map(|c| c.overrides.clone())
+        .unwrap_or_default();
+    for (name, purpose, extra) in [
+        (
+            "violent_sloshing_plus_diffusion",
+            "violent sloshing, paper scheme plus δ-SPH density diffusion δ = 0.1",
+            &[
+                "density_diffusion.type=\"MolteniColagrossi\"",
+                "density_diffusion.delta=0.1",
+            ][..],
+        ),
+        (
+            "violent_sloshing_plus_shepard",
+            "violent sloshing, paper scheme plus a Shepard density filter every 30 steps",
+            &[
+                "density_filter.type=\"Shepard\"",
+                "density_filter.interval=30",
+            ][..],
+        ),
+        (
+            "violent_sloshing_plus_shifting",
+            "violent sloshing, paper scheme plus Fickian particle shifting",
+            &["particle_shifting.type=\"Fickian\""][..],
+        ),
+    ] {
+        let mut o = violent.clone();
+        o.extend(extra.iter().map(|s| s.to_string()));
+        list.push(StabilityCase {
+            name: name.into(),
+            purpose,
+            scene: "sloshing.toml",
+            overrides: o,
+        });
+    }
     list.push(case(
         "no_stabilisation",
         "no artificial viscosity, no density diffusion",
@@ -272,6 +309,22 @@ pub fn froude_difference(small: &Path, large: &Path) -> Option<f64> {
     worst
 }
 
+/// The cases of the quick validation report's stability section (about a minute on two
+/// cores): the ones that show a blow-up, a warning or a diagnosis, and the Froude check.
+pub const QUICK_REPORT_CASES: [&str; 11] = [
+    "still_water_ressac_set",
+    "still_water_symplectic_without_diffusion",
+    "stiff_eos_c0_40",
+    "soft_eos_c0_3",
+    "scale_small",
+    "scale_large",
+    "no_stabilisation",
+    "no_stabilisation_plus_diffusion",
+    "time_step_twice_cfl",
+    "resolution_5_across",
+    "no_stabilisation_ressac_set",
+];
+
 /// Runs the suite into `out` and writes `out/stability.md`.
 pub fn stability(
     quick: bool,
@@ -280,8 +333,22 @@ pub fn stability(
     progress: &mut (dyn FnMut(f64, f64) + Send),
 ) -> Result<PathBuf, CliError> {
     crate::create_output_dir(out)?;
-    let list = cases(quick);
-    let mut md = String::from("# Ressac stability suite\n\n");
+    let table = run_cases(&cases(quick), out, on_start, progress)?;
+    let md = format!("# Ressac stability suite\n\n{table}");
+    let path = out.join("stability.md");
+    std::fs::write(&path, md).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+    Ok(path)
+}
+
+/// Runs `list` into sub-folders of `out` and returns the Markdown table of outcomes (with
+/// its legend and, when both scale cases ran, the Froude-similarity line).
+pub fn run_cases(
+    list: &[StabilityCase],
+    out: &Path,
+    on_start: &mut dyn FnMut(usize, usize, &str),
+    progress: &mut (dyn FnMut(f64, f64) + Send),
+) -> Result<String, CliError> {
+    let mut md = String::new();
     let _ = writeln!(md, "Each case either completes with bounded results or stops with a diagnosis. Energy drift: change of Σ ½ m v² − m g·x over the run, relative to Σ m g H (H the tank height); leakage: the largest number of fluid particles found outside the tank at a gauge time.\n");
     let _ = writeln!(md, "| case | purpose | outcome | max density variation | energy drift | leakage | wall time (s) | warnings |\n|---|---|---|---|---|---|---|---|");
     for (k, c) in list.iter().enumerate() {
@@ -331,7 +398,5 @@ pub fn stability(
     if let Some(d) = froude_difference(&out.join("scale_small"), &out.join("scale_large")) {
         let _ = writeln!(md, "\nFroude similarity: the largest difference of Z(T) between a = 0.146 m and a = 14.6 m (same particles per a) is {d:.4} (target ≤ 0.02).");
     }
-    let path = out.join("stability.md");
-    std::fs::write(&path, md).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
-    Ok(path)
+    Ok(md)
 }

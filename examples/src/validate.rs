@@ -14,6 +14,8 @@
 use crate::metrics::{self, GaugeTable};
 use crate::plots::{plot, Series, Style};
 use crate::{run_text, CliError};
+use ressac_core::kernel::KernelEval;
+use ressac_kernels::WendlandC2;
 use serde_json::Value;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -123,13 +125,16 @@ pub fn matrix(mode: Mode) -> Vec<RunSpec> {
             vec![16, 32, 64],
             vec![(32, 16), (64, 32), (128, 64)],
         ),
+        // The paper's resolutions (81 and 163 particles across the sloshing tank) and finer
+        // for the dam breaks (a/80, 19 600 particles). The next doubling (326 across the tank,
+        // VOF 256²) costs hours more each on two cores and is left out.
         Mode::Full => (
             vec![20, 40, 80],
             2.0,
-            vec![81, 163, 326],
+            vec![41, 81, 163],
             4.0,
-            vec![64, 128, 256],
-            vec![(80, 40), (160, 80), (320, 160)],
+            vec![32, 64, 128],
+            vec![(40, 20), (80, 40), (160, 80)],
         ),
     };
     let mut runs = Vec::new();
@@ -231,43 +236,128 @@ pub struct RunResult {
     pub summary: Option<Value>,
     /// The failure, if any.
     pub failure: Option<String>,
-    /// Wall time including output, s.
-    pub wall_time: f64,
     /// Case errors computed by the report.
     pub errors: serde_json::Map<String, Value>,
 }
 
-/// Runs the matrix into `out` and writes `out/report.md`. `on_start(k, n, spec)` and
+/// How `ressac validate` runs.
+#[derive(Clone, Debug)]
+pub struct ValidateOptions {
+    /// Quick or full matrix.
+    pub mode: Mode,
+    /// Worker threads of each SPH run (`run.threads`); `None`: all cores.
+    pub threads: Option<usize>,
+    /// Keep a run folder that already holds this run (same scene and overrides in its
+    /// `spec.json`, and a `summary.json`) instead of running it again.
+    pub reuse: bool,
+    /// Also run the stability suite (a short subset in quick mode) for the report's
+    /// stability section.
+    pub stability: bool,
+}
+
+impl ValidateOptions {
+    /// The defaults of a mode: all cores, no reuse, with the stability section.
+    pub fn new(mode: Mode) -> Self {
+        Self {
+            mode,
+            threads: None,
+            reuse: false,
+            stability: true,
+        }
+    }
+}
+
+/// The run's identity as written to `spec.json` (what `--reuse` compares).
+fn spec_json(spec: &RunSpec) -> Value {
+    serde_json::json!({ "scene": spec.scene, "overrides": spec.overrides })
+}
+
+/// Whether `dir` already holds the run `spec` (for `--reuse`).
+fn already_run(spec: &RunSpec, dir: &Path) -> bool {
+    let recorded = std::fs::read_to_string(dir.join("spec.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<Value>(&t).ok());
+    recorded.as_ref() == Some(&spec_json(spec)) && dir.join("summary.json").is_file()
+}
+
+/// Runs the matrix into `out` and writes `out/report.md`. `on_start(k, n, name)` and
 /// `progress(t, end)` drive progress bars.
 pub fn validate(
-    mode: Mode,
+    options: &ValidateOptions,
     out: &Path,
-    on_start: &mut dyn FnMut(usize, usize, &RunSpec),
+    on_start: &mut dyn FnMut(usize, usize, &str),
     progress: &mut (dyn FnMut(f64, f64) + Send),
 ) -> Result<PathBuf, CliError> {
     crate::create_output_dir(out)?;
-    let specs = matrix(mode);
+    let mut specs = matrix(options.mode);
+    if let Some(threads) = options.threads {
+        for spec in specs.iter_mut().filter(|s| s.method == "sph") {
+            spec.overrides.push(format!("run.threads={threads}"));
+        }
+    }
     let started = Instant::now();
     let mut results = Vec::new();
     for (k, spec) in specs.iter().enumerate() {
-        on_start(k, specs.len(), spec);
+        on_start(k, specs.len(), &spec.folder());
         let dir = out.join(spec.folder());
-        let t0 = Instant::now();
-        let outcome = run_text(scene_text(spec.scene), &spec.overrides, &dir, progress);
-        let wall_time = t0.elapsed().as_secs_f64();
-        let summary = crate::read_summary(&dir).ok();
-        let failure = outcome.err().map(|e| e.to_string());
+        let (summary, failure) = if options.reuse && already_run(spec, &dir) {
+            let summary = crate::read_summary(&dir).ok();
+            let failure = summary
+                .as_ref()
+                .and_then(|s| s.get("failure"))
+                .and_then(|f| f.as_str())
+                .map(str::to_string);
+            (summary, failure)
+        } else {
+            std::fs::create_dir_all(&dir)
+                .and_then(|_| std::fs::write(dir.join("spec.json"), spec_json(spec).to_string()))
+                .map_err(|e| CliError::Input(format!("{}: {e}", dir.display())))?;
+            let outcome = run_text(scene_text(spec.scene), &spec.overrides, &dir, progress);
+            (
+                crate::read_summary(&dir).ok(),
+                outcome.err().map(|e| e.to_string()),
+            )
+        };
         results.push(RunResult {
             spec: spec.clone(),
             dir,
             summary,
             failure,
-            wall_time,
             errors: Default::default(),
         });
     }
     compute_case_errors(&mut results);
-    let report = write_report(mode, out, &results, started.elapsed().as_secs_f64())?;
+    let stability_table = if options.stability {
+        let quick = options.mode == Mode::Quick;
+        let list = crate::stability::cases(quick)
+            .into_iter()
+            .filter(|c| !quick || crate::stability::QUICK_REPORT_CASES.contains(&c.name.as_str()))
+            .collect::<Vec<_>>();
+        let dir = out.join("stability");
+        crate::create_output_dir(&dir)?;
+        let mut on_case = |k: usize, n: usize, name: &str| {
+            on_start(
+                specs.len() + k,
+                specs.len() + n,
+                &format!("stability/{name}"),
+            )
+        };
+        Some(crate::stability::run_cases(
+            &list,
+            &dir,
+            &mut on_case,
+            progress,
+        )?)
+    } else {
+        None
+    };
+    let report = write_report(
+        options.mode,
+        out,
+        &results,
+        stability_table.as_deref(),
+        started.elapsed().as_secs_f64(),
+    )?;
     Ok(report)
 }
 
@@ -312,6 +402,7 @@ fn compute_case_errors(results: &mut [RunResult]) {
     let a = 0.146;
     // Finest VOF run per case: the reference for sloshing and obstacle.
     let mut references = std::collections::HashMap::new();
+    let mut reference_dirs = std::collections::HashMap::new();
     for case in ["sloshing", "obstacle", "dam_break"] {
         if let Some(r) = results
             .iter()
@@ -319,6 +410,7 @@ fn compute_case_errors(results: &mut [RunResult]) {
             .max_by_key(|r| r.spec.level)
         {
             references.insert(case, gauges_of(r));
+            reference_dirs.insert(case, r.dir.clone());
         }
     }
     for r in results.iter_mut() {
@@ -370,10 +462,130 @@ fn compute_case_errors(results: &mut [RunResult]) {
                         e.insert("h_right_rms_vs_vof".into(), (rr / (2.0 * a)).into());
                     }
                 }
+                if let Some(reference_dir) = reference_dirs.get("obstacle") {
+                    for t in [0.20, 0.35] {
+                        let tank = [4.0 * a, 4.0 * a];
+                        if let (Some(run), Some(vof)) = (
+                            WetMask::read(&r.dir, t, tank),
+                            WetMask::read(reference_dir, t, tank),
+                        ) {
+                            e.insert(
+                                format!("wet_region_difference_{t:.2}"),
+                                (run.symmetric_difference(&vof) / (2.0 * a * a)).into(),
+                            );
+                        }
+                    }
+                }
             }
             _ => {}
         }
         r.errors = e;
+    }
+}
+
+/// A wet region rasterised on a 1 mm grid over the tank (see the report's definition).
+pub struct WetMask {
+    columns: usize,
+    cell: f64,
+    wet: Vec<bool>,
+}
+
+impl WetMask {
+    const CELL: f64 = 1e-3;
+
+    /// An empty (dry) mask over a tank of `size`.
+    pub fn new(size: [f64; 2]) -> Self {
+        let columns = (size[0] / Self::CELL).ceil() as usize;
+        let rows = (size[1] / Self::CELL).ceil() as usize;
+        Self {
+            columns,
+            cell: Self::CELL,
+            wet: vec![false; columns * rows],
+        }
+    }
+
+    /// Wets the raster cells whose centres lie in the rectangle `[x0, x1] × [y0, y1]`.
+    pub fn fill(&mut self, x0: f64, x1: f64, y0: f64, y1: f64) {
+        let rows = self.wet.len() / self.columns;
+        let first = |v: f64| ((v / self.cell - 0.5).ceil().max(0.0)) as usize;
+        let last =
+            |v: f64, n: usize| (((v / self.cell - 0.5).floor()) as isize).min(n as isize - 1);
+        let (i1, j1) = (last(x1, self.columns), last(y1, rows));
+        for j in first(y0) as isize..=j1 {
+            for i in first(x0) as isize..=i1 {
+                self.wet[j as usize * self.columns + i as usize] = true;
+            }
+        }
+    }
+
+    /// Wets the raster cells where the SPH colour function C(x) = Σ_j Δx² W(|x − x_j|, h)
+    /// of the particles `points` (Wendland C2, h = 1.3 Δx) is at least 1/2: C = 1 inside the
+    /// water and falls to 1/2 about at its free surface.
+    pub fn fill_colour(&mut self, points: &[Vec<f64>], spacing: f64) {
+        let kernel = KernelEval::new(WendlandC2, 1.3 * spacing, 2);
+        let rows = self.wet.len() / self.columns;
+        let mut colour = vec![0.0; self.wet.len()];
+        let reach = (kernel.radius / self.cell).ceil() as isize;
+        for p in points.iter().filter(|p| p.len() >= 2) {
+            let (ci, cj) = ((p[0] / self.cell) as isize, (p[1] / self.cell) as isize);
+            for j in (cj - reach).max(0)..=(cj + reach).min(rows as isize - 1) {
+                for i in (ci - reach).max(0)..=(ci + reach).min(self.columns as isize - 1) {
+                    let (x, y) = ((i as f64 + 0.5) * self.cell, (j as f64 + 0.5) * self.cell);
+                    let r = ((x - p[0]).powi(2) + (y - p[1]).powi(2)).sqrt();
+                    if r < kernel.radius {
+                        colour[j as usize * self.columns + i as usize] +=
+                            spacing * spacing * kernel.value(r);
+                    }
+                }
+            }
+        }
+        for (wet, c) in self.wet.iter_mut().zip(colour) {
+            *wet |= c >= 0.5;
+        }
+    }
+
+    /// The wet region of the run in `dir` at time t: `fluid_<t>.csv` (SPH, the colour
+    /// function of the particles, spacing from `summary.json`) or `fraction_<t>.csv` (VOF,
+    /// cells with c ≥ 0.5).
+    pub fn read(dir: &Path, t: f64, size: [f64; 2]) -> Option<Self> {
+        let rows = |name: String| -> Option<Vec<Vec<f64>>> {
+            let text = std::fs::read_to_string(dir.join(name)).ok()?;
+            Some(
+                text.lines()
+                    .skip(1)
+                    .filter_map(|l| l.split(',').map(|v| v.trim().parse().ok()).collect())
+                    .collect(),
+            )
+        };
+        let mut mask = Self::new(size);
+        if let Some(points) = rows(format!("fluid_{t:.2}.csv")) {
+            let summary = crate::read_summary(dir).ok()?;
+            let spacing = summary["resolution"]["spacing"].as_f64()?;
+            mask.fill_colour(&points, spacing);
+        } else {
+            let cells = rows(format!("fraction_{t:.2}.csv"))?;
+            for c in cells.iter().filter(|c| c.len() >= 5 && c[4] >= 0.5) {
+                let (hx, hy) = (0.5 * c[2], 0.5 * c[3]);
+                mask.fill(c[0] - hx, c[0] + hx, c[1] - hy, c[1] + hy);
+            }
+        }
+        Some(mask)
+    }
+
+    /// Wet area.
+    pub fn area(&self) -> f64 {
+        self.wet.iter().filter(|w| **w).count() as f64 * self.cell * self.cell
+    }
+
+    /// Area wet in exactly one of the two masks (same tank).
+    pub fn symmetric_difference(&self, other: &Self) -> f64 {
+        let count = self
+            .wet
+            .iter()
+            .zip(&other.wet)
+            .filter(|(a, b)| a != b)
+            .count();
+        count as f64 * self.cell * self.cell
     }
 }
 
@@ -387,11 +599,18 @@ fn number(v: Option<&Value>, digits: usize) -> String {
 
 /// The main error of a run for its case (used for the Pareto plot and convergence orders).
 fn main_error(r: &RunResult) -> Option<f64> {
-    let key = match r.spec.case {
-        "sloshing" => "wall_height_rms_vs_vof",
-        _ => "front_rms_shifted",
-    };
-    r.errors.get(key).and_then(|v| v.as_f64())
+    let get = |key: &str| r.errors.get(key).and_then(|v| v.as_f64());
+    match r.spec.case {
+        "sloshing" => get("wall_height_rms_vs_vof"),
+        "obstacle" => match (
+            get("wet_region_difference_0.20"),
+            get("wet_region_difference_0.35"),
+        ) {
+            (Some(a), Some(b)) => Some(0.5 * (a + b)),
+            _ => get("front_rms_shifted"),
+        },
+        _ => get("front_rms_shifted"),
+    }
 }
 
 fn pareto(points: &[(String, f64, f64)]) -> Vec<String> {
@@ -410,6 +629,7 @@ fn write_report(
     mode: Mode,
     out: &Path,
     results: &[RunResult],
+    stability: Option<&str>,
     total: f64,
 ) -> Result<PathBuf, CliError> {
     let mut md = String::new();
@@ -425,7 +645,7 @@ fn write_report(
     let _ = writeln!(md, "- **Sloshing** (case 1): RMS of the `y_left`, `y_right` differences against the finest VOF run over 0 ≤ t ≤ min(3.5 s, end), divided by the water depth 0.12 m; first roof contact time.");
     let _ = writeln!(md, "- **Obstacle** (case 3): the front error over the stations before the obstacle (Z < 2), and the RMS of `h_left`, `h_right` against the finest VOF run divided by the column height 2a.");
     let _ = writeln!(md, "- **Mass error**: relative change of the total water mass. **Observed order**: `log2(e_k / e_(k+1))` between successive resolutions (each doubles the last).");
-    let _ = writeln!(md, "- Not yet computed: the obstacle case's symmetric difference of wet regions (the run folders keep the profiles).\n");
+    let _ = writeln!(md, "- **Wet region** (case 3): at t = 0.20 and 0.35 s, the area of the symmetric difference between a run's wet region and the finest VOF run's, divided by the water area 2a². Both regions are rasterised on a 1 mm grid over the tank: SPH is wet where the colour function Σ_j Δx² W(|x − x_j|) of the fluid particles (`fluid_<t>.csv`; Wendland C2, h = 1.3 Δx) is at least 1/2, a VOF cell is wet where its water fraction c ≥ 0.5 (`fraction_<t>.csv`). The mean over the two times is the case's main error (Pareto front, observed order).\n");
     if mode == Mode::Quick {
         let _ = writeln!(md, "Quick mode shortens the runs: dam break to 0.6 s, obstacle to 0.5 s, sloshing to 2.0 s; resolutions a/10–a/40 and 20–81 particles across the sloshing tank.\n");
     }
@@ -440,6 +660,19 @@ fn write_report(
         convergence(&mut md, &runs);
         reference_convergence(&mut md, case, &runs);
         case_plots(&mut md, out, case, &runs)?;
+    }
+    if let Some(table) = stability {
+        let _ = writeln!(md, "## Stability: stiff and extreme cases\n");
+        if mode == Mode::Quick {
+            let _ = writeln!(md, "A short subset of `ressac stability` (run it for every case, or `validate --full`); the run folders are in `stability/`.\n");
+        } else {
+            let _ = writeln!(
+                md,
+                "Every case of `ressac stability`; the run folders are in `stability/`.\n"
+            );
+        }
+        md.push_str(table);
+        md.push('\n');
     }
     let _ = writeln!(md, "## Plugin sets and parameters\n");
     for (set, extra) in sph_sets() {
@@ -492,6 +725,8 @@ fn case_table(md: &mut String, case: &str, runs: &[&RunResult]) {
             ("front_rms_shifted", "front shifted"),
             ("h_left_rms_vs_vof", "h_left rms vs VOF"),
             ("h_right_rms_vs_vof", "h_right rms vs VOF"),
+            ("wet_region_difference_0.20", "wet-region diff 0.20 s"),
+            ("wet_region_difference_0.35", "wet-region diff 0.35 s"),
         ],
         _ => &[
             ("front_rms_raw", "front raw"),

@@ -199,3 +199,53 @@ fn one_and_two_threads_give_bitwise_identical_particles() {
     assert_eq!(steps_1, steps_2);
     assert!(one == two, "particle states differ between 1 and 2 threads");
 }
+
+#[test]
+fn obstacle_wet_regions_of_sph_and_vof_agree_at_t_0_20() {
+    let sph = temp_dir("wet-sph");
+    let vof = temp_dir("wet-vof");
+    ressac_examples::run_file(
+        &scenes().join("obstacle.toml"),
+        &[
+            "resolution.spacing=0.0146".into(),
+            "run.end_time=0.2".into(),
+            "output.vtk_interval=0".into(),
+        ],
+        &sph,
+        &mut |_, _| {},
+    )
+    .expect("SPH run");
+    ressac_examples::run_file(
+        &scenes().join("vof_obstacle.toml"),
+        &["nx=32".into(), "ny=32".into(), "end_time=0.2".into()],
+        &vof,
+        &mut |_, _| {},
+    )
+    .expect("VOF run");
+    use ressac_examples::validate::WetMask;
+    let tank = [0.584, 0.584];
+    let water_area = 2.0 * 0.146 * 0.146;
+    let sph_mask = WetMask::read(&sph, 0.2, tank).expect("fluid_0.20.csv");
+    let vof_mask = WetMask::read(&vof, 0.2, tank).expect("fraction_0.20.csv");
+    // Each particle stands for Δx² of water and each wet cell for its area: both regions hold
+    // the water area to within the particles' disorder and the interface cells.
+    for (name, mask) in [("sph", &sph_mask), ("vof", &vof_mask)] {
+        let ratio = mask.area() / water_area;
+        assert!(
+            (0.95..1.05).contains(&ratio),
+            "{name} wet area / 2a² = {ratio}"
+        );
+    }
+    let difference = sph_mask.symmetric_difference(&vof_mask) / water_area;
+    assert!(
+        difference < 0.3,
+        "wet-region difference {difference} of the water area"
+    );
+    // A region shifted by a/4 differs by far more than the two methods do.
+    let mut shifted = WetMask::new(tank);
+    shifted.fill(0.0365, 0.0365 + 0.146, 0.0, 0.292);
+    let mut column = WetMask::new(tank);
+    column.fill(0.0, 0.146, 0.0, 0.292);
+    let offset = column.symmetric_difference(&shifted) / water_area;
+    assert!((offset - 0.5).abs() < 0.01, "a/4 offset gives {offset}");
+}

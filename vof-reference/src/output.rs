@@ -122,6 +122,21 @@ pub(crate) fn write_pvd(path: &Path, entries: &[(f64, String)]) -> Result<(), Vo
     write_file(path, &s)
 }
 
+/// Writes `fraction_<t>.csv`: centre, size and water fraction of every cell with c > 1e-6.
+pub(crate) fn write_fraction(path: &Path, g: &Grid, c: &[f64]) -> Result<(), VofError> {
+    let mut s = String::from("x,y,dx,dy,c\n");
+    for j in 0..g.ny {
+        for i in 0..g.nx {
+            let value = c[g.c(i, j)];
+            if value > 1e-6 && !g.solid[g.c(i, j)] {
+                let (x, y) = ((i as f64 + 0.5) * g.dx, (j as f64 + 0.5) * g.dy);
+                let _ = writeln!(s, "{x:.6},{y:.6},{:.6},{:.6},{value:.6}", g.dx, g.dy);
+            }
+        }
+    }
+    write_file(path, &s)
+}
+
 /// Writes `surface_<t>.csv`.
 pub(crate) fn write_surface(path: &Path, pts: &[(f64, f64)]) -> Result<(), VofError> {
     let mut s = String::from("x,y\n");

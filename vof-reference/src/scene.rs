@@ -237,6 +237,11 @@ pub struct VofScene {
     /// Interval between VTK grid files (s); 0 writes none.
     #[serde(default)]
     pub vtk_interval: f64,
+    /// Also write the volume fraction of every wet cell at each profile time, as
+    /// `fraction_<t>.csv` (`x,y,dx,dy,c`: cell centre, cell size, water fraction), for
+    /// wet-region comparisons with other runs.
+    #[serde(default)]
+    pub fraction_snapshots: bool,
     /// Cases 2 and 3: the column water depth (m) above which a column belongs to the
     /// returning wave (see [`crate::gauges`]). Default: a/2 = 0.073 m.
     #[serde(default = "d_return_depth")]

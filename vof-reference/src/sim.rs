@@ -648,6 +648,11 @@ pub fn run(
                 let name = format!("surface_{tp:.2}.csv");
                 output::write_surface(&out_dir.join(&name), &gauges::surface_points(&g, c))?;
                 files.push(name);
+                if scene.fraction_snapshots {
+                    let name = format!("fraction_{tp:.2}.csv");
+                    output::write_fraction(&out_dir.join(&name), &g, c)?;
+                    files.push(name);
+                }
             }
         }
         if scene.vtk_interval > 0.0 && is_event(t, scene.vtk_interval) {
