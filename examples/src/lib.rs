@@ -160,6 +160,42 @@ pub fn create_output_dir(dir: &Path) -> Result<(), CliError> {
     std::fs::create_dir_all(dir).map_err(|e| CliError::Input(format!("{}: {e}", dir.display())))
 }
 
+/// A run of a series (validation matrix or stability suite): an embedded scene file and its
+/// overrides, run into `dir`, or, with `reuse`, taken from `dir` when its `spec.json` records
+/// the same scene and overrides and a `summary.json` exists. Returns the summary (when one
+/// was written) and the failure message of a stopped run.
+pub fn run_or_reuse(
+    scene_name: &str,
+    scene_text: &str,
+    overrides: &[String],
+    dir: &Path,
+    reuse: bool,
+    progress: &mut (dyn FnMut(f64, f64) + Send),
+) -> Result<(Option<Value>, Option<String>), CliError> {
+    let spec = serde_json::json!({ "scene": scene_name, "overrides": overrides });
+    let recorded = std::fs::read_to_string(dir.join("spec.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<Value>(&t).ok());
+    if reuse && recorded.as_ref() == Some(&spec) {
+        if let Ok(summary) = read_summary(dir) {
+            let failure = match summary.get("failure") {
+                Some(Value::String(m)) => Some(m.clone()),
+                Some(Value::Object(f)) => f
+                    .get("message")
+                    .and_then(|m| m.as_str())
+                    .map(str::to_string),
+                _ => None,
+            };
+            return Ok((Some(summary), failure));
+        }
+    }
+    create_output_dir(dir)?;
+    std::fs::write(dir.join("spec.json"), spec.to_string())
+        .map_err(|e| CliError::Input(format!("{}: {e}", dir.display())))?;
+    let outcome = run_text(scene_text, overrides, dir, progress);
+    Ok((read_summary(dir).ok(), outcome.err().map(|e| e.to_string())))
+}
+
 /// Computes the case's errors from `gauges.csv` and writes them into `summary.json`.
 pub fn add_errors(
     summary: &mut Value,

@@ -69,6 +69,9 @@ enum Command {
         /// Shorter runs of the long cases.
         #[arg(long)]
         quick: bool,
+        /// Keep case folders that already hold the same run (`spec.json` and `summary.json`).
+        #[arg(long)]
+        reuse: bool,
         /// No progress bars.
         #[arg(long)]
         quiet: bool,
@@ -145,12 +148,18 @@ fn report_outcome(result: Result<PathBuf, CliError>) -> ExitCode {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        Command::Stability { out, quick, quiet } => {
+        Command::Stability {
+            out,
+            quick,
+            reuse,
+            quiet,
+        } => {
             let bars = SeriesBars::new("cases", quiet);
             let run_bar = bars.run.clone();
             let mut update = move |t: f64, end: f64| show_time(&run_bar, t, end);
             let result = ressac_examples::stability::stability(
                 quick,
+                reuse,
                 &out,
                 &mut |k, n, name| bars.start(k, n, name.to_string()),
                 &mut update,

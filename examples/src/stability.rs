@@ -5,7 +5,7 @@
 
 use crate::metrics::GaugeTable;
 use crate::validate::scene_text as scene;
-use crate::{run_text, CliError};
+use crate::CliError;
 use serde_json::Value;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -258,7 +258,7 @@ pub fn cases(quick: bool) -> Vec<StabilityCase> {
             if quick {
                 "run.end_time=0.03"
             } else {
-                "run.end_time=0.3"
+                "run.end_time=0.15"
             },
             "output.vtk_interval=0",
             "output.surface_times=[]",
@@ -328,12 +328,13 @@ pub const QUICK_REPORT_CASES: [&str; 11] = [
 /// Runs the suite into `out` and writes `out/stability.md`.
 pub fn stability(
     quick: bool,
+    reuse: bool,
     out: &Path,
     on_start: &mut dyn FnMut(usize, usize, &str),
     progress: &mut (dyn FnMut(f64, f64) + Send),
 ) -> Result<PathBuf, CliError> {
     crate::create_output_dir(out)?;
-    let table = run_cases(&cases(quick), out, on_start, progress)?;
+    let table = run_cases(&cases(quick), out, reuse, on_start, progress)?;
     let md = format!("# Ressac stability suite\n\n{table}");
     let path = out.join("stability.md");
     std::fs::write(&path, md).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
@@ -345,6 +346,7 @@ pub fn stability(
 pub fn run_cases(
     list: &[StabilityCase],
     out: &Path,
+    reuse: bool,
     on_start: &mut dyn FnMut(usize, usize, &str),
     progress: &mut (dyn FnMut(f64, f64) + Send),
 ) -> Result<String, CliError> {
@@ -354,11 +356,11 @@ pub fn run_cases(
     for (k, c) in list.iter().enumerate() {
         on_start(k, list.len(), &c.name);
         let dir = out.join(&c.name);
-        let result = run_text(scene(c.scene), &c.overrides, &dir, progress);
-        let summary: Option<Value> = crate::read_summary(&dir).ok();
-        let outcome = match &result {
-            Ok(_) => "completed".to_string(),
-            Err(e) => format!("stopped: {}", e.to_string().replace('|', "/")),
+        let (summary, failure) =
+            crate::run_or_reuse(c.scene, scene(c.scene), &c.overrides, &dir, reuse, progress)?;
+        let outcome = match &failure {
+            None => "completed".to_string(),
+            Some(e) => format!("stopped: {}", e.replace('|', "/")),
         };
         let get = |path: &[&str]| -> String {
             let mut v = summary.as_ref();

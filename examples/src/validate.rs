@@ -13,7 +13,7 @@
 
 use crate::metrics::{self, GaugeTable};
 use crate::plots::{plot, Series, Style};
-use crate::{run_text, CliError};
+use crate::CliError;
 use ressac_core::kernel::KernelEval;
 use ressac_kernels::WendlandC2;
 use serde_json::Value;
@@ -267,19 +267,6 @@ impl ValidateOptions {
     }
 }
 
-/// The run's identity as written to `spec.json` (what `--reuse` compares).
-fn spec_json(spec: &RunSpec) -> Value {
-    serde_json::json!({ "scene": spec.scene, "overrides": spec.overrides })
-}
-
-/// Whether `dir` already holds the run `spec` (for `--reuse`).
-fn already_run(spec: &RunSpec, dir: &Path) -> bool {
-    let recorded = std::fs::read_to_string(dir.join("spec.json"))
-        .ok()
-        .and_then(|t| serde_json::from_str::<Value>(&t).ok());
-    recorded.as_ref() == Some(&spec_json(spec)) && dir.join("summary.json").is_file()
-}
-
 /// Runs the matrix into `out` and writes `out/report.md`. `on_start(k, n, name)` and
 /// `progress(t, end)` drive progress bars.
 pub fn validate(
@@ -300,24 +287,14 @@ pub fn validate(
     for (k, spec) in specs.iter().enumerate() {
         on_start(k, specs.len(), &spec.folder());
         let dir = out.join(spec.folder());
-        let (summary, failure) = if options.reuse && already_run(spec, &dir) {
-            let summary = crate::read_summary(&dir).ok();
-            let failure = summary
-                .as_ref()
-                .and_then(|s| s.get("failure"))
-                .and_then(|f| f.as_str())
-                .map(str::to_string);
-            (summary, failure)
-        } else {
-            std::fs::create_dir_all(&dir)
-                .and_then(|_| std::fs::write(dir.join("spec.json"), spec_json(spec).to_string()))
-                .map_err(|e| CliError::Input(format!("{}: {e}", dir.display())))?;
-            let outcome = run_text(scene_text(spec.scene), &spec.overrides, &dir, progress);
-            (
-                crate::read_summary(&dir).ok(),
-                outcome.err().map(|e| e.to_string()),
-            )
-        };
+        let (summary, failure) = crate::run_or_reuse(
+            spec.scene,
+            scene_text(spec.scene),
+            &spec.overrides,
+            &dir,
+            options.reuse,
+            progress,
+        )?;
         results.push(RunResult {
             spec: spec.clone(),
             dir,
@@ -345,6 +322,7 @@ pub fn validate(
         Some(crate::stability::run_cases(
             &list,
             &dir,
+            options.reuse,
             &mut on_case,
             progress,
         )?)

@@ -249,3 +249,51 @@ fn obstacle_wet_regions_of_sph_and_vof_agree_at_t_0_20() {
     let offset = column.symmetric_difference(&shifted) / water_area;
     assert!((offset - 0.5).abs() < 0.01, "a/4 offset gives {offset}");
 }
+
+#[test]
+fn a_recorded_run_is_reused_only_when_scene_and_overrides_match() {
+    let dir = temp_dir("reuse");
+    let scene = ressac_examples::validate::scene_text("dam_break.toml");
+    let overrides: Vec<String> = vec![
+        "resolution.spacing=0.0292".into(),
+        "run.end_time=0.05".into(),
+        "output.vtk_interval=0".into(),
+    ];
+    let mut steps = 0;
+    let (first, failure) = ressac_examples::run_or_reuse(
+        "dam_break.toml",
+        scene,
+        &overrides,
+        &dir,
+        true,
+        &mut |_, _| steps += 1,
+    )
+    .unwrap();
+    assert!(failure.is_none() && steps > 0 && first.is_some());
+    // Same spec: taken from the folder, nothing runs.
+    let (again, _) = ressac_examples::run_or_reuse(
+        "dam_break.toml",
+        scene,
+        &overrides,
+        &dir,
+        true,
+        &mut |_, _| panic!("a matching recorded run must not run again"),
+    )
+    .unwrap();
+    assert_eq!(again.unwrap()["steps"], first.as_ref().unwrap()["steps"]);
+    // A changed override runs again.
+    let mut longer = overrides.clone();
+    longer[1] = "run.end_time=0.06".into();
+    let mut ran = false;
+    let (third, _) = ressac_examples::run_or_reuse(
+        "dam_break.toml",
+        scene,
+        &longer,
+        &dir,
+        true,
+        &mut |_, _| ran = true,
+    )
+    .unwrap();
+    assert!(ran);
+    assert!(third.unwrap()["steps"].as_u64() > first.unwrap()["steps"].as_u64());
+}
