@@ -14,7 +14,14 @@
 
 use crate::vector::Vector;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use rayon::prelude::*;
 use std::ops::Range;
+
+/// Cell index of a particle outside the grid.
+const OUTSIDE: u32 = u32::MAX;
+/// From this many particles on, cell indices are computed in parallel chunks.
+const PARALLEL_CELLS: usize = 32_768;
+const CELL_CHUNK: usize = 8_192;
 
 /// A uniform grid of cells over the simulation domain, with the particles of each set (fluid,
 /// boundary) sorted by cell.
@@ -111,19 +118,29 @@ impl CellGrid {
         order: &mut Vec<u32>,
     ) -> Result<(), usize> {
         let cells = self.cell_count();
-        cell_scratch.clear();
-        for (i, p) in positions.iter().enumerate() {
-            match self.cell_of(*p) {
-                Some(c) => cell_scratch.push(c as u32),
-                None => return Err(i),
-            }
+        // Cell of each particle (u32::MAX outside the grid), in parallel chunks for large sets.
+        cell_scratch.resize(positions.len(), 0);
+        let cell = |p: &V| self.cell_of(*p).map_or(OUTSIDE, |c| c as u32);
+        if positions.len() >= PARALLEL_CELLS {
+            cell_scratch
+                .par_chunks_mut(CELL_CHUNK)
+                .zip(positions.par_chunks(CELL_CHUNK))
+                .for_each(|(c, p)| c.iter_mut().zip(p).for_each(|(c, p)| *c = cell(p)));
+        } else {
+            cell_scratch
+                .iter_mut()
+                .zip(positions)
+                .for_each(|(c, p)| *c = cell(p));
         }
         let start = match set {
             ParticleSet::Fluid => &mut self.fluid_start,
             ParticleSet::Boundary => &mut self.boundary_start,
         };
         start.iter_mut().for_each(|s| *s = 0);
-        for &c in cell_scratch.iter() {
+        for (i, &c) in cell_scratch.iter().enumerate() {
+            if c == OUTSIDE {
+                return Err(i);
+            }
             start[c as usize + 1] += 1;
         }
         for c in 0..cells {

@@ -9,6 +9,7 @@
 //! (`anchor`, the rest position of boundary particles of moving bodies).
 
 use crate::vector::Vector;
+use rayon::prelude::*;
 
 /// Body index of fluid particles.
 pub const FLUID_BODY: u16 = u16::MAX;
@@ -92,6 +93,11 @@ impl<V: Vector> Particles<V> {
 
     /// Reorders the particles of `range` so that slot `k` receives the particle that was at
     /// `range.start + order[k]`.
+    ///
+    /// `pressure`, `sound_speed` and `neighbours` are not moved: they are outputs of the
+    /// right-hand-side evaluation, which every integrator runs after a sort and before they
+    /// are read again (the EOS pass and the interaction pass overwrite them), so permuting
+    /// them would be wasted memory traffic.
     pub fn permute(&mut self, range: std::ops::Range<usize>, order: &[u32]) {
         debug_assert_eq!(order.len(), range.len());
         let start = range.start;
@@ -121,26 +127,11 @@ impl<V: Vector> Particles<V> {
             &mut self.scratch_scalar,
         );
         permute_slice(
-            &mut self.pressure[range.clone()],
-            order,
-            &mut self.scratch_scalar,
-        );
-        permute_slice(
-            &mut self.sound_speed[range.clone()],
-            order,
-            &mut self.scratch_scalar,
-        );
-        permute_slice(
             &mut self.mass[range.clone()],
             order,
             &mut self.scratch_scalar,
         );
         permute_slice(&mut self.id[range.clone()], order, &mut self.scratch_id);
-        permute_slice(
-            &mut self.neighbours[range.clone()],
-            order,
-            &mut self.scratch_id,
-        );
         permute_slice(&mut self.body[range.clone()], order, &mut self.scratch_body);
         if start >= self.fluid_count {
             let local = start - self.fluid_count..range.end - self.fluid_count;
@@ -162,9 +153,33 @@ impl<V: Vector> Particles<V> {
     }
 }
 
+/// From this many particles on, a permutation gathers and copies back in parallel chunks
+/// (below it rayon's overhead costs more than the gather).
+const PARALLEL_PERMUTE: usize = 32_768;
+const PERMUTE_CHUNK: usize = 8_192;
+
 /// Gathers `data[order[k]]` into slot k, through `scratch`.
-fn permute_slice<T: Copy>(data: &mut [T], order: &[u32], scratch: &mut Vec<T>) {
-    scratch.clear();
-    scratch.extend(order.iter().map(|&k| data[k as usize]));
-    data.copy_from_slice(scratch);
+fn permute_slice<T: Copy + Send + Sync>(data: &mut [T], order: &[u32], scratch: &mut Vec<T>) {
+    if data.len() < PARALLEL_PERMUTE {
+        scratch.clear();
+        scratch.extend(order.iter().map(|&k| data[k as usize]));
+        data.copy_from_slice(scratch);
+        return;
+    }
+    if scratch.len() != data.len() {
+        scratch.clear();
+        scratch.resize(data.len(), data[0]);
+    }
+    let source = &*data;
+    scratch
+        .par_chunks_mut(PERMUTE_CHUNK)
+        .zip(order.par_chunks(PERMUTE_CHUNK))
+        .for_each(|(destination, indices)| {
+            for (d, &k) in destination.iter_mut().zip(indices) {
+                *d = source[k as usize];
+            }
+        });
+    data.par_chunks_mut(PERMUTE_CHUNK)
+        .zip(scratch.par_chunks(PERMUTE_CHUNK))
+        .for_each(|(d, s)| d.copy_from_slice(s));
 }

@@ -1,4 +1,5 @@
-//! The cell-linked list and the kiddo k-d tree find exactly the brute-force pairs.
+//! The cell-linked list and the kiddo k-d tree find exactly the brute-force pairs, and the
+//! sort by cell moves every field of a particle with it.
 
 use rand::{Rng, SeedableRng};
 use ressac_core::neighbours::{brute_force_pairs, cell_list_pairs, kd_tree_pairs};
@@ -59,4 +60,46 @@ fn a_lattice_has_the_expected_neighbour_count() {
         .filter(|(a, b)| *a == centre || *b == centre)
         .count();
     assert_eq!(count, 20);
+}
+
+#[test]
+fn large_sets_take_the_parallel_sort_and_still_match_the_k_d_tree() {
+    // Above 32 768 points the cell indices are computed in parallel chunks.
+    let mut rng = rand::rngs::StdRng::seed_from_u64(11);
+    let points: Vec<DVec2> = (0..50_000)
+        .map(|_| DVec2::new(rng.gen_range(0.0..1.0), rng.gen_range(0.0..0.5)))
+        .collect();
+    let radius = 0.004;
+    let tree = kd_tree_pairs::<DVec2, 2>(&points, radius);
+    assert!(tree.len() > 10_000, "test needs pairs ({})", tree.len());
+    assert_eq!(cell_list_pairs(&points, radius), tree);
+}
+
+#[test]
+fn a_large_permutation_moves_every_field_with_its_particle() {
+    // Above 32 768 particles the gather runs in parallel chunks.
+    use rand::seq::SliceRandom;
+    let n = 40_000;
+    let mut particles = ressac_core::particles::Particles::<DVec2>::default();
+    for i in 0..n {
+        let x = i as f64;
+        particles.push(
+            DVec2::new(x, -x),
+            DVec2::new(2.0 * x, 0.5),
+            1000.0 + x,
+            x,
+            0,
+        );
+    }
+    let mut order: Vec<u32> = (0..n as u32).collect();
+    order.shuffle(&mut rand::rngs::StdRng::seed_from_u64(3));
+    particles.permute(0..n, &order);
+    for (k, &from) in order.iter().enumerate() {
+        let x = from as f64;
+        assert_eq!(particles.position[k], DVec2::new(x, -x));
+        assert_eq!(particles.velocity[k], DVec2::new(2.0 * x, 0.5));
+        assert_eq!(particles.density[k], 1000.0 + x);
+        assert_eq!(particles.mass[k], x);
+        assert_eq!(particles.id[k], from);
+    }
 }

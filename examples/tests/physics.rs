@@ -285,15 +285,11 @@ fn a_recorded_run_is_reused_only_when_scene_and_overrides_match() {
     let mut longer = overrides.clone();
     longer[1] = "run.end_time=0.06".into();
     let mut ran = false;
-    let (third, _) = ressac_examples::run_or_reuse(
-        "dam_break.toml",
-        scene,
-        &longer,
-        &dir,
-        true,
-        &mut |_, _| ran = true,
-    )
-    .unwrap();
+    let (third, _) =
+        ressac_examples::run_or_reuse("dam_break.toml", scene, &longer, &dir, true, &mut |_, _| {
+            ran = true
+        })
+        .unwrap();
     assert!(ran);
     assert!(third.unwrap()["steps"].as_u64() > first.unwrap()["steps"].as_u64());
 }

@@ -10,6 +10,7 @@
 //!
 //! All work on flat state slices (`OdeState`), so one implementation serves 2D and 3D.
 
+use rayon::prelude::*;
 use ressac_core::integrator::{Integrator, OdeState, OdeSystem};
 use ressac_core::RunError;
 use serde::{Deserialize, Serialize};
@@ -70,11 +71,26 @@ impl Integrator for Symplectic {
     }
 }
 
+/// From this many values on, the elementwise updates run in parallel chunks (below it
+/// rayon's overhead costs more than the update). Each element's arithmetic is the same either
+/// way, so results do not depend on the thread count.
+const PARALLEL_UPDATE: usize = 65_536;
+const UPDATE_CHUNK: usize = 16_384;
+
 /// `y += dt · rate`, elementwise.
 #[inline]
 fn kick(y: &mut [f64], rate: &[f64], dt: f64) {
-    for (y, r) in y.iter_mut().zip(rate) {
-        *y += dt * r;
+    let serial = |y: &mut [f64], rate: &[f64]| {
+        for (y, r) in y.iter_mut().zip(rate) {
+            *y += dt * r;
+        }
+    };
+    if y.len() >= PARALLEL_UPDATE {
+        y.par_chunks_mut(UPDATE_CHUNK)
+            .zip(rate.par_chunks(UPDATE_CHUNK))
+            .for_each(|(y, r)| serial(y, r));
+    } else {
+        serial(y, rate);
     }
 }
 
@@ -103,9 +119,19 @@ impl Saved {
 /// `y = start + dt · (rate + other_rate)` elementwise; `other_rate` may be empty (then only
 /// `rate` counts).
 fn restart_from(y: &mut [f64], start: &[f64], rate: &[f64], other_rate: &[f64], dt: f64) {
-    for k in 0..y.len() {
-        let extra = other_rate.get(k).copied().unwrap_or(0.0);
-        y[k] = start[k] + dt * (rate[k] + extra);
+    let serial = |offset: usize, y: &mut [f64]| {
+        for (k, y) in y.iter_mut().enumerate() {
+            let g = offset + k;
+            let extra = other_rate.get(g).copied().unwrap_or(0.0);
+            *y = start[g] + dt * (rate[g] + extra);
+        }
+    };
+    if y.len() >= PARALLEL_UPDATE {
+        y.par_chunks_mut(UPDATE_CHUNK)
+            .enumerate()
+            .for_each(|(c, y)| serial(c * UPDATE_CHUNK, y));
+    } else {
+        serial(0, y);
     }
 }
 
