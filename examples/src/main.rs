@@ -72,6 +72,9 @@ enum Command {
         /// Keep case folders that already hold the same run (`spec.json` and `summary.json`).
         #[arg(long)]
         reuse: bool,
+        /// Run only these cases (comma-separated names, as in the table).
+        #[arg(long, value_delimiter = ',')]
+        only: Vec<String>,
         /// No progress bars.
         #[arg(long)]
         quiet: bool,
@@ -152,6 +155,7 @@ fn main() -> ExitCode {
             out,
             quick,
             reuse,
+            only,
             quiet,
         } => {
             let bars = SeriesBars::new("cases", quiet);
@@ -160,6 +164,7 @@ fn main() -> ExitCode {
             let result = ressac_examples::stability::stability(
                 quick,
                 reuse,
+                &only,
                 &out,
                 &mut |k, n, name| bars.start(k, n, name.to_string()),
                 &mut update,

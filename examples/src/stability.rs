@@ -325,16 +325,26 @@ pub const QUICK_REPORT_CASES: [&str; 11] = [
     "no_stabilisation_ressac_set",
 ];
 
-/// Runs the suite into `out` and writes `out/stability.md`.
+/// Runs the suite (or the cases named in `only`) into `out` and writes `out/stability.md`.
 pub fn stability(
     quick: bool,
     reuse: bool,
+    only: &[String],
     out: &Path,
     on_start: &mut dyn FnMut(usize, usize, &str),
     progress: &mut (dyn FnMut(f64, f64) + Send),
 ) -> Result<PathBuf, CliError> {
     crate::create_output_dir(out)?;
-    let table = run_cases(&cases(quick), out, reuse, on_start, progress)?;
+    let mut list = cases(quick);
+    if !only.is_empty() {
+        if let Some(unknown) = only.iter().find(|n| !list.iter().any(|c| &c.name == *n)) {
+            return Err(CliError::Input(format!(
+                "--only: no stability case is named `{unknown}`"
+            )));
+        }
+        list.retain(|c| only.contains(&c.name));
+    }
+    let table = run_cases(&list, out, reuse, on_start, progress)?;
     let md = format!("# Ressac stability suite\n\n{table}");
     let path = out.join("stability.md");
     std::fs::write(&path, md).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
@@ -401,4 +411,24 @@ pub fn run_cases(
         let _ = writeln!(md, "\nFroude similarity: the largest difference of Z(T) between a = 0.146 m and a = 14.6 m (same particles per a) is {d:.4} (target ≤ 0.02).");
     }
     Ok(md)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_quick_report_cases_exist_and_names_are_unique() {
+        for quick in [true, false] {
+            let list = cases(quick);
+            for name in QUICK_REPORT_CASES {
+                assert!(list.iter().any(|c| c.name == name), "{name} (quick {quick})");
+            }
+            let mut names: Vec<&str> = list.iter().map(|c| c.name.as_str()).collect();
+            names.sort_unstable();
+            let before = names.len();
+            names.dedup();
+            assert_eq!(names.len(), before, "duplicate case names");
+        }
+    }
 }
