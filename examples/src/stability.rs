@@ -422,7 +422,10 @@ mod tests {
         for quick in [true, false] {
             let list = cases(quick);
             for name in QUICK_REPORT_CASES {
-                assert!(list.iter().any(|c| c.name == name), "{name} (quick {quick})");
+                assert!(
+                    list.iter().any(|c| c.name == name),
+                    "{name} (quick {quick})"
+                );
             }
             let mut names: Vec<&str> = list.iter().map(|c| c.name.as_str()).collect();
             names.sort_unstable();

@@ -769,7 +769,7 @@ fn case_table(md: &mut String, case: &str, runs: &[&RunResult]) {
 fn convergence(md: &mut String, runs: &[&RunResult]) {
     let mut groups: Vec<(&str, &str)> = runs.iter().map(|r| (r.spec.method, r.spec.set)).collect();
     groups.dedup();
-    let _ = writeln!(md, "Observed order of convergence of the main error (front shifted error, or wall-height error for sloshing):\n");
+    let _ = writeln!(md, "Observed order of convergence of the main error (dam break: shifted front error; sloshing: wall-height error against VOF; obstacle: mean wet-region difference against VOF, or the shifted front error where the wet regions are missing):\n");
     for (method, set) in groups {
         let errors: Vec<Option<f64>> = runs
             .iter()
@@ -824,6 +824,68 @@ fn reference_convergence(md: &mut String, case: &str, runs: &[&RunResult]) {
         vof[vof.len() - 1].spec.resolution,
         parts.join(", ")
     );
+}
+
+/// The trapped air pocket of the VOF obstacle runs (`air_pocket.csv`): the largest pocket's
+/// area and its mean pressure above the open air, over time.
+fn air_pocket_plots(md: &mut String, out: &Path, runs: &[&RunResult]) -> Result<(), CliError> {
+    let mut area = Vec::new();
+    let mut pressure = Vec::new();
+    for r in runs.iter().filter(|r| r.spec.method == "vof") {
+        let Ok(table) = GaugeTable::read(&r.dir.join("air_pocket.csv")) else {
+            continue;
+        };
+        let open_air = table.series("open_air_pressure");
+        let relative: Vec<(f64, f64)> = table
+            .series("largest_mean_pressure")
+            .into_iter()
+            .zip(open_air)
+            .filter(|((_, p), _)| *p != 0.0)
+            .map(|((t, p), (_, p0))| (t, p - p0))
+            .collect();
+        area.push(Series {
+            label: label(r),
+            points: table.series("largest_area"),
+            style: Style::Line,
+        });
+        pressure.push(Series {
+            label: label(r),
+            points: relative,
+            style: Style::Line,
+        });
+    }
+    if area.is_empty() {
+        return Ok(());
+    }
+    let err = |e: String| CliError::Input(format!("plot: {e}"));
+    for (file, title, y_label, series) in [
+        (
+            "obstacle_air_pocket_area.svg",
+            "obstacle: largest trapped air pocket (VOF)",
+            "area (m²)",
+            &area,
+        ),
+        (
+            "obstacle_air_pocket_pressure.svg",
+            "obstacle: mean pressure of that pocket above the open air (VOF)",
+            "pressure (Pa)",
+            &pressure,
+        ),
+    ] {
+        plot(
+            &out.join(file),
+            title,
+            "t (s)",
+            y_label,
+            series,
+            false,
+            false,
+        )
+        .map_err(err)?;
+        let _ = writeln!(md, "![{title}]({file})\n");
+    }
+    let _ = writeln!(md, "The single-phase SPH runs have no air, so they cannot show this pocket or its overpressure (the paper's conclusion).\n");
+    Ok(())
 }
 
 fn label(r: &RunResult) -> String {
@@ -898,6 +960,9 @@ fn case_plots(
         .map_err(err)?;
         let _ = writeln!(md, "![{case} {column}]({file})\n");
     }
+    if case == "obstacle" {
+        air_pocket_plots(md, out, runs)?;
+    }
     // Error against wall time.
     let mut points = Vec::new();
     let mut series = Vec::new();
@@ -908,7 +973,8 @@ fn case_plots(
             .iter()
             .filter(|r| r.spec.method == method && r.spec.set == set)
             .filter_map(|r| {
-                let e = main_error(r)?;
+                // The reference run itself (error 0 by definition) is not a point.
+                let e = main_error(r).filter(|e| *e > 0.0)?;
                 let t = r.summary.as_ref()?.get("wall_time_s")?.as_f64()?;
                 points.push((label(r), t, e));
                 Some((t, e))
@@ -939,9 +1005,9 @@ fn case_plots(
     );
     // Free-surface profiles: finest run of each method/set.
     let times: &[f64] = match case {
-        "sloshing" => &[0.45, 0.75, 1.23, 1.65],
+        "sloshing" => &[0.45, 0.60, 0.75, 0.96, 1.23, 1.65, 1.83, 2.00, 2.31],
         "obstacle" => &[0.20, 0.35],
-        _ => &[0.2, 0.4, 0.6],
+        _ => &[0.2, 0.4, 0.6, 0.8],
     };
     for &t in times {
         let mut series = Vec::new();
