@@ -42,4 +42,34 @@ pub trait Integrator: Debug + Send + Sync {
     fn order(&self) -> usize;
     /// Advances the system from `t` to `t + dt`.
     fn step(&mut self, system: &mut dyn OdeSystem, t: f64, dt: f64) -> Result<(), RunError>;
+    /// Called when the system reorders its particles between steps (the sort by cell):
+    /// slot `first + k` now holds the particle that was at `first + order[k]`. An integrator
+    /// that keeps per-particle values across steps (with `dim` values per particle for the
+    /// position-like arrays, one for the density-like ones) must move them the same way. The
+    /// default keeps nothing across steps.
+    fn reorder(&mut self, first: usize, order: &[u32], dim: usize) {
+        let _ = (first, order, dim);
+    }
+}
+
+/// Applies a reorder (see [`Integrator::reorder`]) to a per-particle array of `stride`
+/// values per particle, when it covers those particles (`scratch` is reused between calls).
+pub fn reorder_strided(
+    values: &mut [f64],
+    first: usize,
+    order: &[u32],
+    stride: usize,
+    scratch: &mut Vec<f64>,
+) {
+    let end = (first + order.len()) * stride;
+    if order.is_empty() || end > values.len() {
+        return;
+    }
+    let block = &mut values[first * stride..end];
+    scratch.clear();
+    for &k in order {
+        let from = k as usize * stride;
+        scratch.extend_from_slice(&block[from..from + stride]);
+    }
+    block.copy_from_slice(scratch);
 }

@@ -258,12 +258,14 @@ impl<V: Vector> SphSystem<V> {
         }
     }
 
-    /// Sorts fluid particles (and moving boundary particles) by cell.
+    /// Sorts fluid particles (and moving boundary particles) by cell; `moved(first, order)`
+    /// is told of each reordering (see [`Integrator::reorder`]).
     pub fn sort(
         &mut self,
         include_boundary: bool,
         cells: &mut Vec<u32>,
         order: &mut Vec<u32>,
+        moved: &mut dyn FnMut(usize, &[u32]),
     ) -> Result<(), usize> {
         let nf = self.particles.fluid_count;
         self.grid.sort_set(
@@ -274,6 +276,7 @@ impl<V: Vector> SphSystem<V> {
             order,
         )?;
         self.particles.permute(0..nf, order);
+        moved(0, order);
         if include_boundary {
             let n = self.particles.len();
             self.grid
@@ -286,6 +289,7 @@ impl<V: Vector> SphSystem<V> {
                 )
                 .map_err(|k| nf + k)?;
             self.particles.permute(nf..n, order);
+            moved(nf, order);
         }
         Ok(())
     }
@@ -429,7 +433,7 @@ impl<V: Vector> Simulation<V> {
         let boundary_moves = system.motion.is_some() && system.frame == MotionFrame::MovingWalls;
         let (mut cells, mut order) = (Vec::new(), Vec::new());
         system
-            .sort(true, &mut cells, &mut order)
+            .sort(true, &mut cells, &mut order, &mut |_, _| {})
             .map_err(|i| outside_domain(&system, 0, 0.0, i))?;
         system.evaluate(0.0)?;
         let mut sim = Self {
@@ -495,11 +499,13 @@ impl<V: Vector> Simulation<V> {
     /// Advances one step, not beyond `limit` (an output time).
     pub fn advance(&mut self, limit: f64) -> Result<f64, RunError> {
         let step_start = Instant::now();
+        let integrator = &mut self.integrator;
         self.system
             .sort(
                 self.boundary_moves,
                 &mut self.sort_cells,
                 &mut self.sort_order,
+                &mut |first, order| integrator.reorder(first, order, V::DIM),
             )
             .map_err(|i| outside_domain(&self.system, self.step, self.time, i))?;
         let sorted = Instant::now();

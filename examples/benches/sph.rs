@@ -110,7 +110,11 @@ fn benches(c: &mut Criterion) {
                 group.throughput(Throughput::Elements(particles));
                 let (mut cells, mut order) = (Vec::new(), Vec::new());
                 group.bench_function(BenchmarkId::new("neighbour_sort", &tag), |b| {
-                    b.iter(|| sim.system.sort(true, &mut cells, &mut order).unwrap())
+                    b.iter(|| {
+                        sim.system
+                            .sort(true, &mut cells, &mut order, &mut |_, _| {})
+                            .unwrap()
+                    })
                 });
 
                 let radius = sim.system.force.support_radius();

@@ -1,8 +1,9 @@
 //! Time integrators for Ressac.
 //!
-//! - [`Symplectic`]: kick-drift-kick leapfrog with the last evaluation reused (first same as
-//!   last): one right-hand-side evaluation per step, second order for forces that depend on
-//!   position only.
+//! - [`Symplectic`]: position Verlet (drift-kick-drift) evaluated once per step at the
+//!   midpoint, with the midpoint velocity and density predicted from the last two
+//!   evaluations: one right-hand-side evaluation per step, second order, and no growth of
+//!   the acoustic mode.
 //! - [`PredictorCorrector`]: the midpoint predictor-corrector used by SPH codes since
 //!   Monaghan (1989): predict to t + dt/2 with the derivatives at t, correct with the
 //!   derivatives at the midpoint; two evaluations per step, second order.
@@ -11,29 +12,42 @@
 //! All work on flat state slices (`OdeState`), so one implementation serves 2D and 3D.
 
 use rayon::prelude::*;
-use ressac_core::integrator::{Integrator, OdeState, OdeSystem};
+use ressac_core::integrator::{reorder_strided, Integrator, OdeState, OdeSystem};
 use ressac_core::RunError;
 use serde::{Deserialize, Serialize};
 
 /// Forces the linker to keep this crate's plugin registrations.
 pub fn link() {}
 
-/// Kick-drift-kick leapfrog for velocity and position, with a trapezoidal (Heun) update of
-/// density so that it is second order too:
-/// `v½ = v + dt/2 a(t)`, `x' = x + dt v½`, `ρ* = ρ + dt D(t)`; evaluate at `(x', v½, ρ*)`;
-/// `v' = v½ + dt/2 a`, `ρ' = ρ + dt/2 (D(t) + D)`. The derivatives of that evaluation start
-/// the next step, so a step costs one evaluation.
+/// Position Verlet (drift-kick-drift) with one right-hand-side evaluation per step, at the
+/// midpoint:
+/// `x½ = x + dt/2 v`, `ṽ½ = v + dt/2 ā`, `ρ̃½ = ρ + dt/2 D̄`; evaluate `a½, D½` at
+/// `(x½, ṽ½, ρ̃½)`; `v' = v + dt a½`, `x' = x½ + dt/2 v'`, `ρ' = ρ + dt D½`.
 ///
-/// Known weakness: because the acceleration and the density rate come from one evaluation
-/// at `(x', v½, ρ*)`, the undamped acoustic mode (`ρ̇ = −ω v`, `v̇ = ω ρ`) grows by a factor
-/// `1 + O((ω dt)²)` per step (linear analysis: 1.0025 at ω dt = 0.1). Density diffusion or
-/// viscosity damps it (Ressac's default set runs still water quietly with δ-SPH); without
-/// either, use `PredictorCorrector`. The energy watchdog stops a run where it grows.
+/// The midpoint velocity and density that the evaluation needs are predicted with
+/// `ā = 3/2 aₖ − 1/2 aₖ₋₁` (and the same for D) from the last two evaluations, which this
+/// integrator keeps per particle (they follow the particles through the sort by cell,
+/// [`Integrator::reorder`]). Second order; for the acoustic mode of weakly-compressible SPH
+/// (`ρ̇ = −ω v`, `v̇ = ω ρ`) the amplification per step is below 1 for ω dt ≤ 0.5 (linear
+/// analysis: 0.999988 at ω dt = 0.1), so the scheme neither grows sound waves nor damps the
+/// slow, physical motion measurably. A kick-drift-kick variant that reused the end-of-step
+/// evaluation for the density grew that mode by 1.0025 per step at ω dt = 0.1.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Symplectic {
     #[serde(skip)]
+    start_velocity: Vec<f64>,
+    #[serde(skip)]
+    start_density: Vec<f64>,
+    /// The acceleration and density rate of the evaluation before the last (per particle).
+    #[serde(skip)]
+    previous_acceleration: Vec<f64>,
+    #[serde(skip)]
     previous_density_rate: Vec<f64>,
+    #[serde(skip)]
+    primed: bool,
+    #[serde(skip)]
+    reorder_scratch: Vec<f64>,
 }
 
 #[typetag::serde(name = "Symplectic")]
@@ -45,29 +59,54 @@ impl Integrator for Symplectic {
         2
     }
     fn step(&mut self, system: &mut dyn OdeSystem, t: f64, dt: f64) -> Result<(), RunError> {
-        if !system.derivatives_current() {
-            system.evaluate(t)?;
+        if !system.derivatives_current() || !self.primed {
+            if !system.derivatives_current() {
+                system.evaluate(t)?;
+            }
+            let s = system.state();
+            copy_into(&mut self.previous_acceleration, s.acceleration);
+            copy_into(&mut self.previous_density_rate, s.density_rate);
+            self.primed = true;
         }
         let half = 0.5 * dt;
         {
             let s = system.state();
-            kick(s.velocity, s.acceleration, half);
-            kick(s.position, s.velocity, dt);
+            copy_into(&mut self.start_velocity, s.velocity);
+            copy_into(&mut self.start_density, s.density);
+            kick(s.position, s.velocity, half);
+            extrapolated_kick(
+                s.velocity,
+                s.acceleration,
+                &self.previous_acceleration,
+                half,
+            );
+            extrapolated_kick(s.density, s.density_rate, &self.previous_density_rate, half);
+            copy_into(&mut self.previous_acceleration, s.acceleration);
             copy_into(&mut self.previous_density_rate, s.density_rate);
-            kick(s.density, s.density_rate, dt);
         }
-        system.evaluate(t + dt)?;
+        system.evaluate(t + half)?;
         let s = system.state();
-        kick(s.velocity, s.acceleration, half);
-        for ((rho, new), old) in s
-            .density
-            .iter_mut()
-            .zip(s.density_rate)
-            .zip(&self.previous_density_rate)
-        {
-            *rho += half * (new - old);
-        }
+        restart_from(s.velocity, &self.start_velocity, s.acceleration, &[], dt);
+        kick(s.position, s.velocity, half);
+        restart_from(s.density, &self.start_density, s.density_rate, &[], dt);
         Ok(())
+    }
+    fn reorder(&mut self, first: usize, order: &[u32], dim: usize) {
+        let scratch = &mut self.reorder_scratch;
+        reorder_strided(&mut self.previous_acceleration, first, order, dim, scratch);
+        reorder_strided(&mut self.previous_density_rate, first, order, 1, scratch);
+    }
+}
+
+/// `y += dt · (3/2 rate − 1/2 previous)`, elementwise (the Adams-Bashforth extrapolation of
+/// the rate); `previous` of another length (a system that changed) counts as `rate`.
+fn extrapolated_kick(y: &mut [f64], rate: &[f64], previous: &[f64], dt: f64) {
+    if previous.len() != rate.len() {
+        kick(y, rate, dt);
+        return;
+    }
+    for ((y, r), p) in y.iter_mut().zip(rate).zip(previous) {
+        *y += dt * (1.5 * r - 0.5 * p);
     }
 }
 
@@ -354,5 +393,126 @@ mod tests {
         }
         let order = (errs[0] / errs[1]).log2();
         assert!((order - 1.0).abs() < 0.15, "Euler order {order}");
+    }
+
+    /// Sound waves of weakly-compressible SPH in their simplest form: `ρ̇ = −ω v`,
+    /// `v̇ = ω (ρ − 1)` for independent particles (one value each), with energy
+    /// `v² + (ρ − 1)²`.
+    struct Acoustic {
+        position: Vec<f64>,
+        velocity: Vec<f64>,
+        density: Vec<f64>,
+        acceleration: Vec<f64>,
+        density_rate: Vec<f64>,
+        omega: Vec<f64>,
+        current: bool,
+    }
+
+    impl Acoustic {
+        fn new(omega: &[f64]) -> Self {
+            let n = omega.len();
+            Self {
+                position: vec![0.0; n],
+                velocity: vec![0.0; n],
+                density: (0..n).map(|k| 1.0 + 0.01 * (k + 1) as f64).collect(),
+                acceleration: vec![0.0; n],
+                density_rate: vec![0.0; n],
+                omega: omega.to_vec(),
+                current: false,
+            }
+        }
+        fn energy(&self, k: usize) -> f64 {
+            self.velocity[k].powi(2) + (self.density[k] - 1.0).powi(2)
+        }
+        /// Reorders the particles as a sort by cell would, and tells the integrator.
+        fn permute(&mut self, order: &[u32], integrator: &mut dyn Integrator) {
+            for field in [
+                &mut self.position,
+                &mut self.velocity,
+                &mut self.density,
+                &mut self.acceleration,
+                &mut self.density_rate,
+                &mut self.omega,
+            ] {
+                let old = field.clone();
+                for (k, &from) in order.iter().enumerate() {
+                    field[k] = old[from as usize];
+                }
+            }
+            integrator.reorder(0, order, 1);
+        }
+    }
+
+    impl OdeSystem for Acoustic {
+        fn state(&mut self) -> OdeState<'_> {
+            OdeState {
+                position: &mut self.position,
+                velocity: &mut self.velocity,
+                density: &mut self.density,
+                acceleration: &self.acceleration,
+                density_rate: &self.density_rate,
+            }
+        }
+        fn evaluate(&mut self, _t: f64) -> Result<(), RunError> {
+            for k in 0..self.omega.len() {
+                self.acceleration[k] = self.omega[k] * (self.density[k] - 1.0);
+                self.density_rate[k] = -self.omega[k] * self.velocity[k];
+            }
+            self.current = true;
+            Ok(())
+        }
+        fn derivatives_current(&self) -> bool {
+            self.current
+        }
+    }
+
+    #[test]
+    fn symplectic_does_not_grow_sound_waves() {
+        // ω dt = 0.01 (a slow, physical wave), 0.1 and 0.3 (the stiffest modes of a run at
+        // CFL 0.2 sit about there): none may grow; the slow one must keep its energy, the
+        // fast ones are damped (the linear analysis gives 0.999988 and about 0.999 per step).
+        let dt = 1e-3;
+        let mut system = Acoustic::new(&[10.0, 100.0, 300.0]);
+        let start: Vec<f64> = (0..3).map(|k| system.energy(k)).collect();
+        let mut integrator = Symplectic::default();
+        for k in 0..20_000 {
+            integrator.step(&mut system, k as f64 * dt, dt).unwrap();
+        }
+        let ratio: Vec<f64> = (0..3).map(|k| system.energy(k) / start[k]).collect();
+        assert!(ratio.iter().all(|r| *r <= 1.0), "energy grew: {ratio:?}");
+        assert!(ratio[0] > 0.999, "slow wave lost energy: {ratio:?}");
+        assert!(ratio[1] > 0.3, "ω dt = 0.1 over-damped: {ratio:?}");
+    }
+
+    #[test]
+    fn symplectic_history_follows_a_reordering_of_the_particles() {
+        let dt = 1e-3;
+        let omegas = [100.0, 230.0, 310.0];
+        let mut plain = Acoustic::new(&omegas);
+        let mut sorted = Acoustic::new(&omegas);
+        let (mut a, mut b) = (Symplectic::default(), Symplectic::default());
+        for k in 0..400 {
+            if k == 150 {
+                sorted.permute(&[2, 0, 1], &mut b);
+            }
+            a.step(&mut plain, k as f64 * dt, dt).unwrap();
+            b.step(&mut sorted, k as f64 * dt, dt).unwrap();
+        }
+        // Slot 0 of the sorted system holds particle 2, and so on: bit for bit.
+        for (slot, from) in [2usize, 0, 1].iter().enumerate() {
+            assert_eq!(sorted.density[slot], plain.density[*from]);
+            assert_eq!(sorted.velocity[slot], plain.velocity[*from]);
+        }
+        // Without telling the integrator, the history would be wrong and the states differ.
+        let mut forgetful = Acoustic::new(&omegas);
+        let mut c = Symplectic::default();
+        for k in 0..400 {
+            if k == 150 {
+                let mut ignore = RungeKutta2::default();
+                forgetful.permute(&[2, 0, 1], &mut ignore);
+            }
+            c.step(&mut forgetful, k as f64 * dt, dt).unwrap();
+        }
+        assert_ne!(forgetful.density[0], plain.density[2]);
     }
 }
