@@ -58,7 +58,10 @@
 //!   moving particles: one implementation serves 2D and 3D) from `t` to `t + dt`, calling
 //!   [`OdeSystem::evaluate`] as many times as [`Integrator::evaluations_per_step`] says.
 //!   After `evaluate`, `acceleration` and `density_rate` hold the derivatives at the current
-//!   state.
+//!   state. The system reorders its particles by cell between steps; an integrator that
+//!   keeps per-particle values from one step to the next (as `Symplectic` keeps the
+//!   previous derivatives) moves them in [`Integrator::reorder`], helped by
+//!   [`reorder_strided`].
 //! - **Wall model.** [`WallModel::boundary_in_sums`] says whether wall particles enter the
 //!   SPH sums; [`WallModel::prepare`] sets their pressure, density and velocity before the
 //!   pass; [`WallModel::add_forces`] adds accelerations (m/s²) to fluid particles after it.
@@ -400,6 +403,8 @@
 //! [`Integrator`]: crate::integrator::Integrator
 //! [`Integrator::step`]: crate::integrator::Integrator::step
 //! [`Integrator::evaluations_per_step`]: crate::integrator::Integrator::evaluations_per_step
+//! [`Integrator::reorder`]: crate::integrator::Integrator::reorder
+//! [`reorder_strided`]: crate::integrator::reorder_strided
 //! [`OdeState`]: crate::integrator::OdeState
 //! [`OdeSystem::evaluate`]: crate::integrator::OdeSystem::evaluate
 //! [`WallPlugin`]: crate::wall::WallPlugin
