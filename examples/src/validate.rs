@@ -330,7 +330,7 @@ pub fn validate(
         None
     };
     let report = write_report(
-        options.mode,
+        options,
         out,
         &results,
         stability_table.as_deref(),
@@ -604,12 +604,13 @@ fn pareto(points: &[(String, f64, f64)]) -> Vec<String> {
 }
 
 fn write_report(
-    mode: Mode,
+    options: &ValidateOptions,
     out: &Path,
     results: &[RunResult],
     stability: Option<&str>,
     total: f64,
 ) -> Result<PathBuf, CliError> {
+    let mode = options.mode;
     let mut md = String::new();
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let _ = writeln!(
@@ -617,7 +618,11 @@ fn write_report(
         "# Ressac validation report ({})\n",
         if mode == Mode::Quick { "quick" } else { "full" }
     );
-    let _ = writeln!(md, "{} runs in {:.0} s on a machine with {cores} cores. Every run folder is beside this file.\n", results.len(), total);
+    let run_time: f64 = results
+        .iter()
+        .filter_map(|r| r.summary.as_ref()?.get("wall_time_s")?.as_f64())
+        .sum();
+    let _ = writeln!(md, "{} runs on a machine with {cores} cores: {:.0} s of run wall time in all, this command {:.0} s{}. SPH runs used {}. Every run folder is beside this file.\n", results.len(), run_time, total, if options.reuse { " (`--reuse`: run folders that already held a run were kept, with their recorded wall times)" } else { "" }, match options.threads { Some(1) => "one thread each".to_string(), Some(n) => format!("{n} threads each"), None => format!("all {cores} cores") });
     let _ = writeln!(md, "## Error definitions\n");
     let _ = writeln!(md, "- **Dam-break front** (cases 2 and 3): for each Martin & Moyce (1952) Table 2 station `Z_i = x_front/a` inside the tank, the simulated arrival time is the first time `x_front` reaches `Z_i a` (linear interpolation between gauge rows), in units of `T = t sqrt(2g/a)`. *Raw*: RMS of `T_sim − T_exp`. *Shifted*: RMS after removing the best constant shift (the mean difference, also given), which absorbs the gate-opening delay of the experiment. Martin & Moyce's front lags simulations (the gate takes time to open), so a negative shift is expected.");
     let _ = writeln!(md, "- **Sloshing** (case 1): RMS of the `y_left`, `y_right` differences against the finest VOF run over 0 ≤ t ≤ min(3.5 s, end), divided by the water depth 0.12 m; first roof contact time.");
