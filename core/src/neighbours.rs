@@ -14,14 +14,10 @@
 
 use crate::vector::Vector;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
-use rayon::prelude::*;
 use std::ops::Range;
 
 /// Cell index of a particle outside the grid.
 const OUTSIDE: u32 = u32::MAX;
-/// From this many particles on, cell indices are computed in parallel chunks.
-const PARALLEL_CELLS: usize = 32_768;
-const CELL_CHUNK: usize = 8_192;
 
 /// A uniform grid of cells over the simulation domain, with the particles of each set (fluid,
 /// boundary) sorted by cell.
@@ -118,26 +114,21 @@ impl CellGrid {
         order: &mut Vec<u32>,
     ) -> Result<(), usize> {
         let cells = self.cell_count();
-        // Cell of each particle (u32::MAX outside the grid), in parallel chunks for large sets.
-        cell_scratch.resize(positions.len(), 0);
-        let cell = |p: &V| self.cell_of(*p).map_or(OUTSIDE, |c| c as u32);
-        if positions.len() >= PARALLEL_CELLS {
-            cell_scratch
-                .par_chunks_mut(CELL_CHUNK)
-                .zip(positions.par_chunks(CELL_CHUNK))
-                .for_each(|(c, p)| c.iter_mut().zip(p).for_each(|(c, p)| *c = cell(p)));
-        } else {
-            cell_scratch
-                .iter_mut()
-                .zip(positions)
-                .for_each(|(c, p)| *c = cell(p));
+        // Cell of each particle (u32::MAX outside the grid). The scratch only grows, so
+        // sorting sets of different sizes never refills it.
+        if cell_scratch.len() < positions.len() {
+            cell_scratch.resize(positions.len(), 0);
+        }
+        let cell_of_particle = &mut cell_scratch[..positions.len()];
+        for (c, p) in cell_of_particle.iter_mut().zip(positions) {
+            *c = self.cell_of(*p).map_or(OUTSIDE, |c| c as u32);
         }
         let start = match set {
             ParticleSet::Fluid => &mut self.fluid_start,
             ParticleSet::Boundary => &mut self.boundary_start,
         };
         start.iter_mut().for_each(|s| *s = 0);
-        for (i, &c) in cell_scratch.iter().enumerate() {
+        for (i, &c) in cell_of_particle.iter().enumerate() {
             if c == OUTSIDE {
                 return Err(i);
             }
@@ -146,12 +137,12 @@ impl CellGrid {
         for c in 0..cells {
             start[c + 1] += start[c];
         }
-        order.clear();
+        // Every slot is written by the scatter below, so old contents may stay.
         order.resize(positions.len(), 0);
         // Stable scatter: particles keep their relative order inside a cell, so the result
         // does not depend on threads or history beyond the previous order.
         self.next_slot.copy_from_slice(&start[..cells]);
-        for (i, &c) in cell_scratch.iter().enumerate() {
+        for (i, &c) in cell_of_particle.iter().enumerate() {
             let slot = &mut self.next_slot[c as usize];
             order[*slot as usize] = i as u32;
             *slot += 1;

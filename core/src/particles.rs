@@ -9,7 +9,6 @@
 //! (`anchor`, the rest position of boundary particles of moving bodies).
 
 use crate::vector::Vector;
-use rayon::prelude::*;
 
 /// Body index of fluid particles.
 pub const FLUID_BODY: u16 = u16::MAX;
@@ -153,33 +152,21 @@ impl<V: Vector> Particles<V> {
     }
 }
 
-/// From this many particles on, a permutation gathers and copies back in parallel chunks
-/// (below it rayon's overhead costs more than the gather).
-const PARALLEL_PERMUTE: usize = 32_768;
-const PERMUTE_CHUNK: usize = 8_192;
-
-/// Gathers `data[order[k]]` into slot k, through `scratch`.
-fn permute_slice<T: Copy + Send + Sync>(data: &mut [T], order: &[u32], scratch: &mut Vec<T>) {
-    if data.len() < PARALLEL_PERMUTE {
-        scratch.clear();
-        scratch.extend(order.iter().map(|&k| data[k as usize]));
-        data.copy_from_slice(scratch);
+/// Gathers `data[order[k]]` into slot k, through `scratch`. The scratch only grows, so
+/// permuting sets of different sizes (fluid, then walls) never refills it. Serial: a
+/// parallel gather in rayon chunks measured slower at 24k and 89k particles on 1 and 2
+/// threads (`neighbour_sort` benchmark), the gather being bound by memory traffic.
+fn permute_slice<T: Copy>(data: &mut [T], order: &[u32], scratch: &mut Vec<T>) {
+    let n = data.len();
+    if n == 0 {
         return;
     }
-    if scratch.len() != data.len() {
-        scratch.clear();
-        scratch.resize(data.len(), data[0]);
+    if scratch.len() < n {
+        scratch.resize(n, data[0]);
     }
-    let source = &*data;
-    scratch
-        .par_chunks_mut(PERMUTE_CHUNK)
-        .zip(order.par_chunks(PERMUTE_CHUNK))
-        .for_each(|(destination, indices)| {
-            for (d, &k) in destination.iter_mut().zip(indices) {
-                *d = source[k as usize];
-            }
-        });
-    data.par_chunks_mut(PERMUTE_CHUNK)
-        .zip(scratch.par_chunks(PERMUTE_CHUNK))
-        .for_each(|(d, s)| d.copy_from_slice(s));
+    let buffer = &mut scratch[..n];
+    for (d, &k) in buffer.iter_mut().zip(order) {
+        *d = data[k as usize];
+    }
+    data.copy_from_slice(buffer);
 }

@@ -63,8 +63,8 @@ fn a_lattice_has_the_expected_neighbour_count() {
 }
 
 #[test]
-fn large_sets_take_the_parallel_sort_and_still_match_the_k_d_tree() {
-    // Above 32 768 points the cell indices are computed in parallel chunks.
+fn a_large_set_sorted_by_cell_matches_the_k_d_tree() {
+    // A large set (the sort is checked against an independent search).
     let mut rng = rand::rngs::StdRng::seed_from_u64(11);
     let points: Vec<DVec2> = (0..50_000)
         .map(|_| DVec2::new(rng.gen_range(0.0..1.0), rng.gen_range(0.0..0.5)))
@@ -77,7 +77,7 @@ fn large_sets_take_the_parallel_sort_and_still_match_the_k_d_tree() {
 
 #[test]
 fn a_large_permutation_moves_every_field_with_its_particle() {
-    // Above 32 768 particles the gather runs in parallel chunks.
+    // A large set, shuffled: every field must follow its particle.
     use rand::seq::SliceRandom;
     let n = 40_000;
     let mut particles = ressac_core::particles::Particles::<DVec2>::default();

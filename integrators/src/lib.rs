@@ -105,16 +105,26 @@ fn extrapolated_kick(y: &mut [f64], rate: &[f64], previous: &[f64], dt: f64) {
         kick(y, rate, dt);
         return;
     }
-    for ((y, r), p) in y.iter_mut().zip(rate).zip(previous) {
-        *y += dt * (1.5 * r - 0.5 * p);
+    let serial = |y: &mut [f64], rate: &[f64], previous: &[f64]| {
+        for ((y, r), p) in y.iter_mut().zip(rate).zip(previous) {
+            *y += dt * (1.5 * r - 0.5 * p);
+        }
+    };
+    if y.len() >= PARALLEL_UPDATE {
+        y.par_chunks_mut(UPDATE_CHUNK)
+            .zip(rate.par_chunks(UPDATE_CHUNK))
+            .zip(previous.par_chunks(UPDATE_CHUNK))
+            .for_each(|((y, r), p)| serial(y, r, p));
+    } else {
+        serial(y, rate, previous);
     }
 }
 
 /// From this many values on, the elementwise updates run in parallel chunks (below it
 /// rayon's overhead costs more than the update). Each element's arithmetic is the same either
 /// way, so results do not depend on the thread count.
-const PARALLEL_UPDATE: usize = 65_536;
-const UPDATE_CHUNK: usize = 16_384;
+const PARALLEL_UPDATE: usize = 16_384;
+const UPDATE_CHUNK: usize = 8_192;
 
 /// `y += dt · rate`, elementwise.
 #[inline]
