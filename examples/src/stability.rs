@@ -5,6 +5,7 @@
 
 use crate::metrics::GaugeTable;
 use crate::validate::scene_text as scene;
+use crate::validate::RESSAC_SET as RESSAC;
 use crate::CliError;
 use serde_json::Value;
 use std::fmt::Write as _;
@@ -35,16 +36,6 @@ fn case(
         overrides: overrides.iter().map(|s| s.to_string()).collect(),
     }
 }
-
-/// Ressac's default plugin set (as in the validation).
-const RESSAC: [&str; 6] = [
-    "kernel.type=\"WendlandC2\"",
-    "integrator.type=\"Symplectic\"",
-    "viscosity.alpha=0.1",
-    "density_diffusion.type=\"MolteniColagrossi\"",
-    "density_diffusion.delta=0.1",
-    "wall.type=\"GeneralisedWall\"",
-];
 
 /// The cases; `quick` shortens the long ones.
 pub fn cases(quick: bool) -> Vec<StabilityCase> {

@@ -96,22 +96,20 @@ impl RunSpec {
 pub fn sph_sets() -> Vec<(&'static str, Vec<String>)> {
     vec![
         ("paper", vec![]),
-        (
-            "ressac",
-            [
-                "kernel.type=\"WendlandC2\"",
-                "integrator.type=\"Symplectic\"",
-                "viscosity.alpha=0.1",
-                "density_diffusion.type=\"MolteniColagrossi\"",
-                "density_diffusion.delta=0.1",
-                "wall.type=\"GeneralisedWall\"",
-            ]
-            .iter()
-            .map(|s| s.to_string())
-            .collect(),
-        ),
+        ("ressac", RESSAC_SET.iter().map(|s| s.to_string()).collect()),
     ]
 }
+
+/// Ressac's default plugin set, as scene overrides (used by the validation and the
+/// stability suite).
+pub const RESSAC_SET: [&str; 6] = [
+    "kernel.type=\"WendlandC2\"",
+    "integrator.type=\"Symplectic\"",
+    "viscosity.alpha=0.1",
+    "density_diffusion.type=\"MolteniColagrossi\"",
+    "density_diffusion.delta=0.1",
+    "wall.type=\"GeneralisedWall\"",
+];
 
 /// The run matrix of a mode.
 pub fn matrix(mode: Mode) -> Vec<RunSpec> {
