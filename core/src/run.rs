@@ -102,6 +102,9 @@ fn sample_diagnostics<V: Vector>(view: &GaugeView<V>, diagnostics: &mut Diagnost
     let mut variation: f64 = 0.0;
     let mut outside = 0;
     let slack = 0.5 * view.spacing;
+    // Mechanical energy Σ ½ m v² − m g·x (laboratory frame) and mass, in the same pass.
+    let mut energy = 0.0;
+    let mut mass = 0.0;
     for i in 0..p.fluid_count {
         variation = variation.max((p.density[i] / rho0 - 1.0).abs());
         let x = view.tank_position(i);
@@ -113,22 +116,18 @@ fn sample_diagnostics<V: Vector>(view: &GaugeView<V>, diagnostics: &mut Diagnost
         if out {
             outside += 1;
         }
-    }
-    // Mechanical energy Σ ½ m v² − m g·x (laboratory frame), relative to Σ m |g| H.
-    let mut energy = 0.0;
-    let mut scale = 0.0;
-    for i in 0..p.fluid_count {
         energy += 0.5 * p.mass[i] * p.velocity[i].norm_squared()
             - p.mass[i] * view.gravity.dot(p.position[i]);
-        scale += p.mass[i] * view.gravity.norm() * size.vertical();
+        mass += p.mass[i];
     }
+    // The energy drift is relative to Σ m |g| H (H the tank height).
     let initial = *diagnostics.initial_energy.get_or_insert(energy);
-    diagnostics.energy_scale = scale.max(1e-300);
+    diagnostics.energy_scale = (mass * view.gravity.norm() * size.vertical()).max(1e-300);
     diagnostics.energy_drift = (energy - initial) / diagnostics.energy_scale;
     diagnostics.max_energy_growth = diagnostics.max_energy_growth.max(diagnostics.energy_drift);
     diagnostics.max_density_variation = diagnostics.max_density_variation.max(variation);
     diagnostics.max_outside_tank = diagnostics.max_outside_tank.max(outside);
-    diagnostics.final_mass = p.mass[..p.fluid_count].iter().sum();
+    diagnostics.final_mass = mass;
 }
 
 fn drive<V: Vector>(

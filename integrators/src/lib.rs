@@ -59,10 +59,13 @@ impl Integrator for Symplectic {
         2
     }
     fn step(&mut self, system: &mut dyn OdeSystem, t: f64, dt: f64) -> Result<(), RunError> {
-        if !system.derivatives_current() || !self.primed {
-            if !system.derivatives_current() {
-                system.evaluate(t)?;
-            }
+        // Fresh derivatives (first step, or the state was changed from outside) restart the
+        // extrapolation: the previous rates are taken equal to the current ones.
+        let fresh = !system.derivatives_current();
+        if fresh {
+            system.evaluate(t)?;
+        }
+        if fresh || !self.primed {
             let s = system.state();
             copy_into(&mut self.previous_acceleration, s.acceleration);
             copy_into(&mut self.previous_density_rate, s.density_rate);
@@ -169,10 +172,17 @@ impl Saved {
 /// `rate` counts).
 fn restart_from(y: &mut [f64], start: &[f64], rate: &[f64], other_rate: &[f64], dt: f64) {
     let serial = |offset: usize, y: &mut [f64]| {
-        for (k, y) in y.iter_mut().enumerate() {
-            let g = offset + k;
-            let extra = other_rate.get(g).copied().unwrap_or(0.0);
-            *y = start[g] + dt * (rate[g] + extra);
+        let range = offset..offset + y.len();
+        let (start, rate) = (&start[range.clone()], &rate[range.clone()]);
+        if other_rate.is_empty() {
+            for ((y, s), r) in y.iter_mut().zip(start).zip(rate) {
+                *y = s + dt * r;
+            }
+        } else {
+            let other = &other_rate[range];
+            for (((y, s), r), o) in y.iter_mut().zip(start).zip(rate).zip(other) {
+                *y = s + dt * (r + o);
+            }
         }
     };
     if y.len() >= PARALLEL_UPDATE {
