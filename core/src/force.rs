@@ -39,6 +39,8 @@ pub struct PassInput<'a, V: Vector> {
     pub density: &'a [f64],
     /// Pressures.
     pub pressure: &'a [f64],
+    /// p/ρ² (the pressure term of the momentum equation, computed once per particle).
+    pub pressure_term: &'a [f64],
     /// Sound speeds.
     pub sound_speed: &'a [f64],
     /// Masses.
@@ -211,7 +213,91 @@ pub struct FusedPass<K: Kernel, Vis, Diff> {
     pub description: String,
 }
 
+/// What particle i contributes to each of its pairs, read once per particle.
+struct ParticleI<V: Vector> {
+    index: usize,
+    velocity: V,
+    density: f64,
+    sound_speed: f64,
+    /// p_i / ρ_i².
+    pressure_term: f64,
+}
+
+/// The sums of one fluid particle over its neighbours.
+struct Sums<V: Vector> {
+    acceleration: V,
+    density_rate: f64,
+    max_mu: f64,
+    neighbours: u32,
+}
+
 impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
+    /// Adds the pair (i, j) to the sums of i; `FLUID` tells whether j is a fluid particle
+    /// (a constant, so each neighbour loop is compiled without the other set's branches).
+    #[inline(always)]
+    fn add_pair<V: Vector, const FLUID: bool>(
+        &self,
+        input: &PassInput<V>,
+        i: &ParticleI<V>,
+        sums: &mut Sums<V>,
+        j: usize,
+        offset: V,
+        r2: f64,
+    ) where
+        Vis: ViscosityTerm<V>,
+        Diff: DiffusionTerm<V>,
+    {
+        if FLUID && j == i.index {
+            return;
+        }
+        let h = self.kernel.h;
+        sums.neighbours += 1;
+        let r = r2.sqrt();
+        let gradient = offset * self.kernel.gradient_factor(r);
+        let relative_velocity = i.velocity - input.velocity[j];
+        let rho_j = input.density[j];
+        let m_j = input.mass[j];
+        // 1/(r² + η²), η² = 0.01 h², shared by μ_ij and the pair terms.
+        let inverse_softened = 1.0 / (r2 + 0.01 * h * h);
+        let mu = h * relative_velocity.dot(offset) * inverse_softened;
+        sums.max_mu = sums.max_mu.max(mu.abs());
+        // Continuity, eq. (14).
+        sums.density_rate += m_j * relative_velocity.dot(gradient);
+        // Momentum, eq. (13).
+        sums.acceleration -= gradient * (m_j * (i.pressure_term + input.pressure_term[j]));
+        let pair = PairData {
+            offset,
+            distance_squared: r2,
+            inverse_softened_distance_squared: inverse_softened,
+            gradient,
+            relative_velocity,
+            density_i: i.density,
+            density_j: rho_j,
+            mass_j: m_j,
+            sound_speed_i: i.sound_speed,
+            sound_speed_j: input.sound_speed[j],
+            smoothing_length: h,
+            mu,
+        };
+        if FLUID {
+            sums.acceleration += self.viscosity.acceleration(&pair);
+            sums.density_rate += self.diffusion.density_rate(&pair);
+        } else if input.wall_viscosity {
+            if input.viscous_velocity.is_empty() {
+                sums.acceleration += self.viscosity.acceleration(&pair);
+            } else {
+                let v_wall = input.viscous_velocity[j - input.fluid_count];
+                let relative_velocity = i.velocity - v_wall;
+                let viscous_pair = PairData {
+                    relative_velocity,
+                    mu: h * relative_velocity.dot(offset) * inverse_softened,
+                    ..pair
+                };
+                sums.acceleration += self.viscosity.acceleration(&viscous_pair);
+            }
+        }
+    }
+
     /// Sums over the neighbours of fluid particle i; returns (dv_i/dt, dρ_i/dt, stats).
     #[inline(always)]
     fn fluid_particle<V: Vector>(&self, i: usize, input: &PassInput<V>) -> (V, f64, PassStats)
@@ -219,66 +305,20 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         Vis: ViscosityTerm<V>,
         Diff: DiffusionTerm<V>,
     {
-        let h = self.kernel.h;
-        let eta2 = 0.01 * h * h;
         let x_i = input.position[i];
-        let v_i = input.velocity[i];
         let rho_i = input.density[i];
-        let c_i = input.sound_speed[i];
-        let p_term_i = input.pressure[i] / (rho_i * rho_i);
-        let mut acceleration = V::ZERO;
-        let mut density_rate = 0.0;
-        let mut max_mu: f64 = 0.0;
-        let mut neighbours = 0u32;
-        let mut pair_sum = |j: usize, offset: V, r2: f64, fluid: bool| {
-            if j == i {
-                return;
-            }
-            neighbours += 1;
-            let r = r2.sqrt();
-            let gradient = offset * self.kernel.gradient_factor(r);
-            let relative_velocity = v_i - input.velocity[j];
-            let rho_j = input.density[j];
-            let m_j = input.mass[j];
-            let mu = h * relative_velocity.dot(offset) / (r2 + eta2);
-            max_mu = max_mu.max(mu.abs());
-            // Continuity, eq. (14).
-            density_rate += m_j * relative_velocity.dot(gradient);
-            // Momentum, eq. (13).
-            let p_term_j = input.pressure[j] / (rho_j * rho_j);
-            acceleration -= gradient * (m_j * (p_term_i + p_term_j));
-            let pair = PairData {
-                offset,
-                distance_squared: r2,
-                gradient,
-                relative_velocity,
-                density_i: rho_i,
-                density_j: rho_j,
-                mass_j: m_j,
-                sound_speed_i: c_i,
-                sound_speed_j: input.sound_speed[j],
-                smoothing_length: h,
-                mu,
-            };
-            if fluid {
-                acceleration += self.viscosity.acceleration(&pair);
-            } else if input.wall_viscosity {
-                if input.viscous_velocity.is_empty() {
-                    acceleration += self.viscosity.acceleration(&pair);
-                } else {
-                    let v_wall = input.viscous_velocity[j - input.fluid_count];
-                    let relative_velocity = v_i - v_wall;
-                    let viscous_pair = PairData {
-                        relative_velocity,
-                        mu: h * relative_velocity.dot(offset) / (r2 + eta2),
-                        ..pair
-                    };
-                    acceleration += self.viscosity.acceleration(&viscous_pair);
-                }
-            }
-            if fluid {
-                density_rate += self.diffusion.density_rate(&pair);
-            }
+        let particle = ParticleI {
+            index: i,
+            velocity: input.velocity[i],
+            density: rho_i,
+            sound_speed: input.sound_speed[i],
+            pressure_term: input.pressure_term[i],
+        };
+        let mut sums = Sums {
+            acceleration: V::ZERO,
+            density_rate: 0.0,
+            max_mu: 0.0,
+            neighbours: 0,
         };
         let r2_max = self.kernel.radius_squared;
         input.grid.for_each_neighbour(
@@ -286,7 +326,7 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
             input.position,
             r2_max,
             ParticleSet::Fluid,
-            |j, d, r2| pair_sum(j, d, r2, true),
+            |j, d, r2| self.add_pair::<V, true>(input, &particle, &mut sums, j, d, r2),
         );
         if input.boundary_in_sums {
             input.grid.for_each_neighbour(
@@ -294,17 +334,17 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
                 input.position,
                 r2_max,
                 ParticleSet::Boundary,
-                |j, d, r2| pair_sum(j, d, r2, false),
+                |j, d, r2| self.add_pair::<V, false>(input, &particle, &mut sums, j, d, r2),
             );
         }
-        acceleration += input.body_acceleration;
+        let acceleration = sums.acceleration + input.body_acceleration;
         let stats = PassStats {
             max_acceleration: acceleration.norm(),
-            max_signal_speed: c_i + max_mu,
-            interactions: neighbours as u64,
-            min_neighbours: (i, neighbours),
+            max_signal_speed: particle.sound_speed + sums.max_mu,
+            interactions: sums.neighbours as u64,
+            min_neighbours: (i, sums.neighbours),
         };
-        (acceleration, density_rate, stats)
+        (acceleration, sums.density_rate, stats)
     }
 
     /// Continuity for a boundary particle whose density evolves (dynamic boundaries): the

@@ -6,6 +6,7 @@
 //! the first step, reused after: no allocation inside a step).
 
 use crate::error::RunError;
+use rayon::prelude::*;
 use std::fmt::Debug;
 
 /// The integrated state and its last derivatives, as flat slices.
@@ -54,6 +55,7 @@ pub trait Integrator: Debug + Send + Sync {
 
 /// Applies a reorder (see [`Integrator::reorder`]) to a per-particle array of `stride`
 /// values per particle, when it covers those particles (`scratch` is reused between calls).
+/// Long arrays are gathered and copied back in parallel chunks.
 pub fn reorder_strided(
     values: &mut [f64],
     first: usize,
@@ -66,10 +68,34 @@ pub fn reorder_strided(
         return;
     }
     let block = &mut values[first * stride..end];
-    scratch.clear();
-    for &k in order {
-        let from = k as usize * stride;
-        scratch.extend_from_slice(&block[from..from + stride]);
+    if scratch.len() < block.len() {
+        scratch.resize(block.len(), 0.0);
     }
-    block.copy_from_slice(scratch);
+    let buffer = &mut scratch[..block.len()];
+    match stride {
+        1 => crate::particles::gather(buffer, block, order),
+        2 => gather_blocks::<2>(buffer, block, order),
+        3 => gather_blocks::<3>(buffer, block, order),
+        _ => {
+            for (slot, &k) in buffer.chunks_exact_mut(stride).zip(order) {
+                let from = k as usize * stride;
+                slot.copy_from_slice(&block[from..from + stride]);
+            }
+        }
+    }
+    if block.len() < 2 * crate::particles::SORT_CHUNK {
+        block.copy_from_slice(buffer);
+    } else {
+        block
+            .par_chunks_mut(crate::particles::SORT_CHUNK)
+            .zip(buffer.par_chunks(crate::particles::SORT_CHUNK))
+            .for_each(|(b, s)| b.copy_from_slice(s));
+    }
+}
+
+/// The gather of [`reorder_strided`] for `S` values per particle, as fixed-size blocks.
+fn gather_blocks<const S: usize>(buffer: &mut [f64], block: &[f64], order: &[u32]) {
+    let (source, _) = block.as_chunks::<S>();
+    let (target, _) = buffer.as_chunks_mut::<S>();
+    crate::particles::gather(target, source, order);
 }

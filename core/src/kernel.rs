@@ -19,6 +19,13 @@ pub trait Kernel: Copy + Send + Sync + Debug + 'static {
     fn shape(&self, q: f64) -> f64;
     /// Its derivative `f'(q)`.
     fn shape_derivative(&self, q: f64) -> f64;
+    /// `f'(q) / q` for `q > 0`, the form the pair loop needs (`∇W` is along `x_ij / r`).
+    /// The default divides; a kernel whose `f'` has a factor q (Wendland C2, the cubic
+    /// spline's inner branch) overrides it to save a division per pair.
+    #[inline(always)]
+    fn shape_derivative_over_q(&self, q: f64) -> f64 {
+        self.shape_derivative(q) / q
+    }
     /// Normalisation `σ_d` for `dim` = 1, 2 or 3 dimensions.
     fn normalisation(&self, dim: usize) -> f64;
 }
@@ -32,7 +39,8 @@ pub struct KernelEval<K: Kernel> {
     pub h: f64,
     inv_h: f64,
     value_scale: f64,
-    gradient_scale: f64,
+    /// `σ_d / h^(d+2)`: F(r) = this · f'(q)/q.
+    gradient_over_q_scale: f64,
     /// Support radius in metres (support() · h).
     pub radius: f64,
     /// Its square.
@@ -49,7 +57,7 @@ impl<K: Kernel> KernelEval<K> {
             h,
             inv_h: 1.0 / h,
             value_scale: sigma / h.powi(dim as i32),
-            gradient_scale: sigma / h.powi(dim as i32 + 1),
+            gradient_over_q_scale: sigma / h.powi(dim as i32 + 2),
             radius,
             radius_squared: radius * radius,
         }
@@ -62,12 +70,13 @@ impl<K: Kernel> KernelEval<K> {
     }
 
     /// The scalar `F(r)` such that `∇_i W_ij = F(r) · (x_i − x_j)`; zero at r = 0.
+    /// `F = σ_d / h^(d+1) · f'(q) / r = σ_d / h^(d+2) · f'(q) / q`.
     #[inline(always)]
     pub fn gradient_factor(&self, r: f64) -> f64 {
         if r <= 0.0 {
             return 0.0;
         }
-        self.gradient_scale * self.kernel.shape_derivative(r * self.inv_h) / r
+        self.gradient_over_q_scale * self.kernel.shape_derivative_over_q(r * self.inv_h)
     }
 }
 

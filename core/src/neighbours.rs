@@ -12,8 +12,10 @@
 //! A kiddo k-d tree ([`kd_tree_pairs`]) and brute force ([`brute_force_pairs`]) find the same
 //! pairs; they serve as test oracles and for point queries.
 
+use crate::particles::SORT_CHUNK;
 use crate::vector::Vector;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use rayon::prelude::*;
 use std::ops::Range;
 
 /// Cell index of a particle outside the grid.
@@ -83,7 +85,7 @@ impl CellGrid {
     fn coords<V: Vector>(&self, p: V) -> [i64; 3] {
         let mut c = [0i64; 3];
         for (axis, ci) in c.iter_mut().enumerate().take(V::DIM) {
-            *ci = ((p.component(axis) - self.origin[axis]) * self.inv_cell_size).floor() as i64;
+            *ci = floor_to_i64((p.component(axis) - self.origin[axis]) * self.inv_cell_size);
         }
         c
     }
@@ -120,35 +122,51 @@ impl CellGrid {
             cell_scratch.resize(positions.len(), 0);
         }
         let cell_of_particle = &mut cell_scratch[..positions.len()];
-        for (c, p) in cell_of_particle.iter_mut().zip(positions) {
-            *c = self.cell_of(*p).map_or(OUTSIDE, |c| c as u32);
+        let grid = &*self;
+        let bin = |cells: &mut [u32], points: &[V]| {
+            for (c, p) in cells.iter_mut().zip(points) {
+                *c = grid.cell_of(*p).map_or(OUTSIDE, |c| c as u32);
+            }
+        };
+        if positions.len() < 2 * SORT_CHUNK {
+            bin(cell_of_particle, positions);
+        } else {
+            cell_of_particle
+                .par_chunks_mut(SORT_CHUNK)
+                .zip(positions.par_chunks(SORT_CHUNK))
+                .for_each(|(c, p)| bin(c, p));
         }
         let start = match set {
-            ParticleSet::Fluid => &mut self.fluid_start,
-            ParticleSet::Boundary => &mut self.boundary_start,
+            ParticleSet::Fluid => &mut self.fluid_start[..],
+            ParticleSet::Boundary => &mut self.boundary_start[..],
         };
-        start.iter_mut().for_each(|s| *s = 0);
+        let next_slot = &mut self.next_slot[..];
+        // Particles per cell, in next_slot.
+        next_slot.fill(0);
         for (i, &c) in cell_of_particle.iter().enumerate() {
             if c == OUTSIDE {
                 return Err(i);
             }
-            start[c as usize + 1] += 1;
+            next_slot[c as usize] += 1;
         }
-        for c in 0..cells {
-            start[c + 1] += start[c];
+        // Exclusive prefix sum with the running total in a register (a sum through memory,
+        // `start[c + 1] += start[c]`, made each cell wait for the previous store).
+        let mut total = 0u32;
+        for (first, slot) in start[..cells].iter_mut().zip(next_slot.iter_mut()) {
+            let count = *slot;
+            *slot = total;
+            *first = total + offset as u32;
+            total += count;
         }
+        start[cells] = total + offset as u32;
         // Every slot is written by the scatter below, so old contents may stay.
         order.resize(positions.len(), 0);
         // Stable scatter: particles keep their relative order inside a cell, so the result
         // does not depend on threads or history beyond the previous order.
-        self.next_slot.copy_from_slice(&start[..cells]);
         for (i, &c) in cell_of_particle.iter().enumerate() {
-            let slot = &mut self.next_slot[c as usize];
+            let slot = &mut next_slot[c as usize];
             order[*slot as usize] = i as u32;
             *slot += 1;
-        }
-        for s in start.iter_mut() {
-            *s += offset as u32;
         }
         Ok(())
     }
@@ -211,6 +229,19 @@ impl CellGrid {
                 }
             }
         });
+    }
+}
+
+/// `x.floor() as i64` without the libm call that `f64::floor` becomes on a baseline x86-64
+/// target (it showed as 1.6 % of a time step): truncate, then step down for negative
+/// non-integers. NaN gives 0 and infinities saturate, as with `floor() as i64`.
+#[inline(always)]
+fn floor_to_i64(x: f64) -> i64 {
+    let truncated = x as i64;
+    if (truncated as f64) > x {
+        truncated.saturating_sub(1)
+    } else {
+        truncated
     }
 }
 
@@ -293,4 +324,21 @@ pub fn cell_list_pairs<V: Vector>(points: &[V], radius: f64) -> Vec<(usize, usiz
     }
     pairs.sort_unstable();
     pairs
+}
+
+#[cfg(test)]
+mod tests {
+    use super::floor_to_i64;
+
+    #[test]
+    fn floor_to_i64_is_floor() {
+        for x in [
+            -3.5, -3.0, -2.999, -1e-300, -0.0, 0.0, 1e-300, 0.5, 1.0, 2.7, 1e17, -1e17,
+        ] {
+            assert_eq!(floor_to_i64(x), x.floor() as i64, "x = {x}");
+        }
+        assert_eq!(floor_to_i64(f64::NAN), 0);
+        assert_eq!(floor_to_i64(f64::INFINITY), i64::MAX);
+        assert_eq!(floor_to_i64(f64::NEG_INFINITY), i64::MIN);
+    }
 }

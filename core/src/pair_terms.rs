@@ -16,6 +16,9 @@ pub struct PairData<V: Vector> {
     pub offset: V,
     /// |x_i − x_j|².
     pub distance_squared: f64,
+    /// 1 / (|x_i − x_j|² + η²), η² = 0.01 h² (the softened inverse of the viscosity and
+    /// diffusion terms).
+    pub inverse_softened_distance_squared: f64,
     /// ∇_i W_ij.
     pub gradient: V,
     /// v_i − v_j.
@@ -90,9 +93,12 @@ pub struct LaminarViscosity {
 impl<V: Vector> ViscosityTerm<V> for LaminarViscosity {
     #[inline(always)]
     fn acceleration(&self, p: &PairData<V>) -> V {
-        let eta2 = 0.01 * p.smoothing_length * p.smoothing_length;
-        let coef = p.mass_j * 4.0 * self.kinematic_viscosity * p.offset.dot(p.gradient)
-            / ((p.density_i + p.density_j) * (p.distance_squared + eta2));
+        let coef = p.mass_j
+            * 4.0
+            * self.kinematic_viscosity
+            * p.offset.dot(p.gradient)
+            * p.inverse_softened_distance_squared
+            / (p.density_i + p.density_j);
         p.relative_velocity * coef
     }
 }
@@ -121,12 +127,11 @@ pub struct DensityDiffusion<V: Vector> {
 impl<V: Vector> DiffusionTerm<V> for DensityDiffusion<V> {
     #[inline(always)]
     fn density_rate(&self, p: &PairData<V>) -> f64 {
-        let eta2 = 0.01 * p.smoothing_length * p.smoothing_length;
         // ρ_j − ρ_i of a fluid at hydrostatic rest: (ρ0 g / c0²)·(x_j − x_i).
         let hydrostatic = -self.hydrostatic_gradient.dot(p.offset);
         let difference = p.density_j - p.density_i - hydrostatic;
         // (x_j − x_i)·∇_i W_ij = −x_ij·∇_i W_ij (positive for a decreasing kernel).
-        let projection = -p.offset.dot(p.gradient) / (p.distance_squared + eta2);
+        let projection = -p.offset.dot(p.gradient) * p.inverse_softened_distance_squared;
         self.coefficient * 2.0 * difference * projection * p.mass_j / p.density_j
     }
 }

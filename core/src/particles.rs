@@ -9,6 +9,7 @@
 //! (`anchor`, the rest position of boundary particles of moving bodies).
 
 use crate::vector::Vector;
+use rayon::prelude::*;
 
 /// Body index of fluid particles.
 pub const FLUID_BODY: u16 = u16::MAX;
@@ -32,6 +33,9 @@ pub struct Particles<V: Vector> {
     pub pressure: Vec<f64>,
     /// Sound speeds, m/s.
     pub sound_speed: Vec<f64>,
+    /// p/ρ² of every particle, the pressure term of the momentum equation (written after the
+    /// equation of state and the wall model, read by the interaction pass).
+    pub pressure_term: Vec<f64>,
     /// Masses, kg (kg/m in 2D).
     pub mass: Vec<f64>,
     /// Neighbours of each fluid particle in the last evaluation (fluid and wall).
@@ -45,10 +49,7 @@ pub struct Particles<V: Vector> {
     /// Velocity of boundary particles in the viscous term, when the wall model sets one
     /// apart from the wall velocity (no-slip extrapolation; empty otherwise).
     pub viscous_velocity: Vec<V>,
-    scratch_vector: Vec<V>,
-    scratch_scalar: Vec<f64>,
-    scratch_id: Vec<u32>,
-    scratch_body: Vec<u16>,
+    scratch: SortScratch<V>,
 }
 
 impl<V: Vector> Particles<V> {
@@ -86,6 +87,7 @@ impl<V: Vector> Particles<V> {
         self.density_rate.push(0.0);
         self.pressure.push(0.0);
         self.sound_speed.push(0.0);
+        self.pressure_term.push(0.0);
         self.mass.push(mass);
         self.body.push(body);
     }
@@ -93,80 +95,110 @@ impl<V: Vector> Particles<V> {
     /// Reorders the particles of `range` so that slot `k` receives the particle that was at
     /// `range.start + order[k]`.
     ///
-    /// `pressure`, `sound_speed` and `neighbours` are not moved: they are outputs of the
-    /// right-hand-side evaluation, which every integrator runs after a sort and before they
-    /// are read again (the EOS pass and the interaction pass overwrite them), so permuting
-    /// them would be wasted memory traffic.
+    /// `pressure`, `sound_speed`, `pressure_term` and `neighbours` are not moved: they are
+    /// outputs of the right-hand-side evaluation, which every integrator runs after a sort and
+    /// before they are read again (the EOS pass and the interaction pass overwrite them), so
+    /// permuting them would be wasted memory traffic.
     pub fn permute(&mut self, range: std::ops::Range<usize>, order: &[u32]) {
         debug_assert_eq!(order.len(), range.len());
-        let start = range.start;
-        permute_slice(
-            &mut self.position[range.clone()],
+        let s = &mut self.scratch;
+        permute_vec(&mut self.position, &mut s.position, range.clone(), order);
+        permute_vec(&mut self.velocity, &mut s.velocity, range.clone(), order);
+        permute_vec(
+            &mut self.acceleration,
+            &mut s.acceleration,
+            range.clone(),
             order,
-            &mut self.scratch_vector,
         );
-        permute_slice(
-            &mut self.velocity[range.clone()],
+        permute_vec(&mut self.density, &mut s.density, range.clone(), order);
+        permute_vec(
+            &mut self.density_rate,
+            &mut s.density_rate,
+            range.clone(),
             order,
-            &mut self.scratch_vector,
         );
-        permute_slice(
-            &mut self.acceleration[range.clone()],
-            order,
-            &mut self.scratch_vector,
-        );
-        permute_slice(
-            &mut self.density[range.clone()],
-            order,
-            &mut self.scratch_scalar,
-        );
-        permute_slice(
-            &mut self.density_rate[range.clone()],
-            order,
-            &mut self.scratch_scalar,
-        );
-        permute_slice(
-            &mut self.mass[range.clone()],
-            order,
-            &mut self.scratch_scalar,
-        );
-        permute_slice(&mut self.id[range.clone()], order, &mut self.scratch_id);
-        permute_slice(&mut self.body[range.clone()], order, &mut self.scratch_body);
-        if start >= self.fluid_count {
-            let local = start - self.fluid_count..range.end - self.fluid_count;
+        permute_vec(&mut self.mass, &mut s.mass, range.clone(), order);
+        permute_vec(&mut self.id, &mut s.id, range.clone(), order);
+        permute_vec(&mut self.body, &mut s.body, range.clone(), order);
+        if range.start >= self.fluid_count {
+            let local = range.start - self.fluid_count..range.end - self.fluid_count;
             if !self.anchor.is_empty() {
-                permute_slice(
-                    &mut self.anchor[local.clone()],
-                    order,
-                    &mut self.scratch_vector,
-                );
+                permute_vec(&mut self.anchor, &mut s.anchor, local.clone(), order);
             }
             if !self.viscous_velocity.is_empty() {
-                permute_slice(
-                    &mut self.viscous_velocity[local],
+                permute_vec(
+                    &mut self.viscous_velocity,
+                    &mut s.viscous_velocity,
+                    local,
                     order,
-                    &mut self.scratch_vector,
                 );
             }
         }
     }
 }
 
-/// Gathers `data[order[k]]` into slot k, through `scratch`. The scratch only grows, so
-/// permuting sets of different sizes (fluid, then walls) never refills it. Serial: a
-/// parallel gather in rayon chunks measured slower at 24k and 89k particles on 1 and 2
-/// threads (`neighbour_sort` benchmark), the gather being bound by memory traffic.
-fn permute_slice<T: Copy>(data: &mut [T], order: &[u32], scratch: &mut Vec<T>) {
+/// One spare buffer per permuted field: a sort gathers a field into its spare and swaps the
+/// two, so the spares only hold stale values between sorts.
+#[derive(Clone, Debug, Default)]
+struct SortScratch<V: Vector> {
+    position: Vec<V>,
+    velocity: Vec<V>,
+    acceleration: Vec<V>,
+    density: Vec<f64>,
+    density_rate: Vec<f64>,
+    mass: Vec<f64>,
+    id: Vec<u32>,
+    body: Vec<u16>,
+    anchor: Vec<V>,
+    viscous_velocity: Vec<V>,
+}
+
+/// Smallest number of values per rayon task in the gathers of the sort. Below two chunks the
+/// gather runs serially: a task costs a few microseconds, as much as gathering 8k values.
+pub const SORT_CHUNK: usize = 8192;
+
+/// `target[k] = source[order[k]]`, in parallel chunks for long arrays.
+pub fn gather<T: Copy + Send + Sync>(target: &mut [T], source: &[T], order: &[u32]) {
+    let serial = |target: &mut [T], order: &[u32]| {
+        for (t, &k) in target.iter_mut().zip(order) {
+            *t = source[k as usize];
+        }
+    };
+    if target.len() < 2 * SORT_CHUNK {
+        serial(target, order);
+    } else {
+        target
+            .par_chunks_mut(SORT_CHUNK)
+            .zip(order.par_chunks(SORT_CHUNK))
+            .for_each(|(t, o)| serial(t, o));
+    }
+}
+
+/// Permutes `data[range]` by `order` (slot `range.start + k` receives `range.start +
+/// order[k]`) through the spare buffer `spare`. When the range is at least half of the array
+/// (the fluid), the rest is copied into the spare and the two are swapped, so the range is
+/// written once; otherwise (the walls) the range is gathered and copied back.
+fn permute_vec<T: Copy + Send + Sync>(
+    data: &mut Vec<T>,
+    spare: &mut Vec<T>,
+    range: std::ops::Range<usize>,
+    order: &[u32],
+) {
     let n = data.len();
-    if n == 0 {
+    if range.is_empty() {
         return;
     }
-    if scratch.len() < n {
-        scratch.resize(n, data[0]);
+    if spare.len() != n {
+        // First sort (or a changed particle count): size the spare once.
+        spare.clear();
+        spare.extend_from_slice(data);
     }
-    let buffer = &mut scratch[..n];
-    for (d, &k) in buffer.iter_mut().zip(order) {
-        *d = data[k as usize];
+    gather(&mut spare[range.clone()], &data[range.clone()], order);
+    if 2 * range.len() >= n {
+        spare[..range.start].copy_from_slice(&data[..range.start]);
+        spare[range.end..].copy_from_slice(&data[range.end..]);
+        std::mem::swap(data, spare);
+    } else {
+        data[range.clone()].copy_from_slice(&spare[range]);
     }
-    data.copy_from_slice(buffer);
 }

@@ -350,6 +350,18 @@ impl<V: Vector> OdeSystem for SphSystem<V> {
             };
             self.wall.prepare(&mut prepare);
         }
+        {
+            let p = &mut self.particles;
+            p.pressure_term
+                .par_chunks_mut(4096)
+                .zip(p.pressure.par_chunks(4096))
+                .zip(p.density.par_chunks(4096))
+                .for_each(|((term, pressure), rho)| {
+                    for ((t, &p), &r) in term.iter_mut().zip(pressure).zip(rho) {
+                        *t = p / (r * r);
+                    }
+                });
+        }
         let interaction_start = Instant::now();
         self.boundary_time += interaction_start - started;
         let p = &mut self.particles;
@@ -360,6 +372,7 @@ impl<V: Vector> OdeSystem for SphSystem<V> {
             velocity: &p.velocity,
             density: &p.density,
             pressure: &p.pressure,
+            pressure_term: &p.pressure_term,
             sound_speed: &p.sound_speed,
             mass: &p.mass,
             body_acceleration,

@@ -57,6 +57,7 @@ fn input(sim: &Simulation<DVec2>) -> PassInput<'_, DVec2> {
         velocity: &p.velocity,
         density: &p.density,
         pressure: &p.pressure,
+        pressure_term: &p.pressure_term,
         sound_speed: &p.sound_speed,
         mass: &p.mass,
         body_acceleration: DVec2::new(0.0, -9.81),

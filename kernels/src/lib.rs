@@ -49,6 +49,17 @@ impl Kernel for CubicSpline {
             0.0
         }
     }
+    #[inline(always)]
+    fn shape_derivative_over_q(&self, q: f64) -> f64 {
+        if q < 1.0 {
+            -2.0 + 1.5 * q
+        } else if q < 2.0 {
+            let t = 2.0 - q;
+            -0.5 * t * t / q
+        } else {
+            0.0
+        }
+    }
     fn normalisation(&self, dim: usize) -> f64 {
         match dim {
             1 => 1.0,
@@ -87,6 +98,15 @@ impl Kernel for WendlandC2 {
             // d/dq [(1 − q/2)⁴ (2q + 1)] = −5 q (1 − q/2)³
             let t = 1.0 - 0.5 * q;
             -5.0 * q * t * t * t
+        } else {
+            0.0
+        }
+    }
+    #[inline(always)]
+    fn shape_derivative_over_q(&self, q: f64) -> f64 {
+        if q < 2.0 {
+            let t = 1.0 - 0.5 * q;
+            -5.0 * t * t * t
         } else {
             0.0
         }

@@ -122,3 +122,40 @@ fn kernel_eval_gradient_factor_is_the_radial_derivative() {
     assert_eq!(eval.gradient_factor(0.0), 0.0);
     assert_eq!(eval.value(0.021), 0.0);
 }
+
+/// The division-free `f'(q)/q` overrides agree with `f'(q)/q` on every branch, and the
+/// bound gradient factor is `dW/dr / r` for every kernel (central differences of W).
+#[test]
+fn shape_derivative_over_q_matches_the_derivative_for_every_kernel() {
+    fn check<K: Kernel>(name: &str, k: K) {
+        let s = k.support();
+        for i in 1..=400 {
+            let q = (s + 0.2) * i as f64 / 400.0;
+            let direct = k.shape_derivative(q) / q;
+            let over_q = k.shape_derivative_over_q(q);
+            assert!(
+                (direct - over_q).abs() <= 1e-13 * direct.abs().max(1.0),
+                "{name}: f'(q)/q at q = {q}: {direct} against {over_q}"
+            );
+        }
+        let h = 0.01;
+        for dim in [2, 3] {
+            let eval = KernelEval::new(k, h, dim);
+            for i in 1..40 {
+                let r = s * h * i as f64 / 40.0;
+                let e = 1e-8;
+                let dwdr = (eval.value(r + e) - eval.value(r - e)) / (2.0 * e);
+                let f = eval.gradient_factor(r);
+                let scale = eval.value(0.0) / h;
+                assert!(
+                    (f * r - dwdr).abs() < 1e-5 * scale,
+                    "{name} {dim}D at r = {r}: F r = {} against dW/dr = {dwdr}",
+                    f * r
+                );
+            }
+        }
+    }
+    check("CubicSpline", CubicSpline);
+    check("WendlandC2", WendlandC2);
+    check("QuinticSpline", QuinticSpline);
+}
