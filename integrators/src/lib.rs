@@ -74,23 +74,33 @@ impl Integrator for Symplectic {
         let half = 0.5 * dt;
         {
             let s = system.state();
-            copy_into(&mut self.start_velocity, s.velocity);
-            copy_into(&mut self.start_density, s.density);
-            kick(s.position, s.velocity, half);
-            extrapolated_kick(
+            fit(&mut self.start_velocity, s.velocity.len());
+            fit(&mut self.start_density, s.density.len());
+            drift_and_predict(
+                s.position,
                 s.velocity,
                 s.acceleration,
-                &self.previous_acceleration,
+                &mut self.start_velocity,
+                &mut self.previous_acceleration,
                 half,
             );
-            extrapolated_kick(s.density, s.density_rate, &self.previous_density_rate, half);
-            copy_into(&mut self.previous_acceleration, s.acceleration);
-            copy_into(&mut self.previous_density_rate, s.density_rate);
+            predict(
+                s.density,
+                s.density_rate,
+                &mut self.start_density,
+                &mut self.previous_density_rate,
+                half,
+            );
         }
         system.evaluate(t + half)?;
         let s = system.state();
-        restart_from(s.velocity, &self.start_velocity, s.acceleration, &[], dt);
-        kick(s.position, s.velocity, half);
+        kick_and_drift(
+            s.position,
+            s.velocity,
+            &self.start_velocity,
+            s.acceleration,
+            dt,
+        );
         restart_from(s.density, &self.start_density, s.density_rate, &[], dt);
         Ok(())
     }
@@ -101,25 +111,89 @@ impl Integrator for Symplectic {
     }
 }
 
-/// `y += dt · (3/2 rate − 1/2 previous)`, elementwise (the Adams-Bashforth extrapolation of
-/// the rate); `previous` of another length (a system that changed) counts as `rate`.
-fn extrapolated_kick(y: &mut [f64], rate: &[f64], previous: &[f64], dt: f64) {
-    if previous.len() != rate.len() {
-        kick(y, rate, dt);
-        return;
+/// Resizes a per-particle buffer of the integrator to `len` values (a no-op between steps).
+fn fit(buffer: &mut Vec<f64>, len: usize) {
+    if buffer.len() != len {
+        buffer.resize(len, 0.0);
     }
-    let serial = |y: &mut [f64], rate: &[f64], previous: &[f64]| {
-        for ((y, r), p) in y.iter_mut().zip(rate).zip(previous) {
-            *y += dt * (1.5 * r - 0.5 * p);
+}
+
+/// The first half of the step for positions and velocities, in one pass over the particles:
+/// `v₀ = v`, `x += dt/2 v`, `v += dt/2 (3/2 a − 1/2 a_prev)`, `a_prev = a`. A `previous` of
+/// another length (the first step) counts as `a`.
+fn drift_and_predict(
+    x: &mut [f64],
+    v: &mut [f64],
+    a: &[f64],
+    start_v: &mut [f64],
+    previous: &mut Vec<f64>,
+    half: f64,
+) {
+    if previous.len() != a.len() {
+        copy_into(previous, a);
+    }
+    let serial = |x: &mut [f64], v: &mut [f64], a: &[f64], v0: &mut [f64], ap: &mut [f64]| {
+        for ((((x, v), a), v0), ap) in x.iter_mut().zip(v).zip(a).zip(v0).zip(ap) {
+            *v0 = *v;
+            *x += half * *v;
+            *v += half * (1.5 * a - 0.5 * *ap);
+            *ap = *a;
         }
     };
-    if y.len() >= PARALLEL_UPDATE {
-        y.par_chunks_mut(UPDATE_CHUNK)
-            .zip(rate.par_chunks(UPDATE_CHUNK))
-            .zip(previous.par_chunks(UPDATE_CHUNK))
-            .for_each(|((y, r), p)| serial(y, r, p));
+    if x.len() >= PARALLEL_UPDATE {
+        x.par_chunks_mut(UPDATE_CHUNK)
+            .zip(v.par_chunks_mut(UPDATE_CHUNK))
+            .zip(a.par_chunks(UPDATE_CHUNK))
+            .zip(start_v.par_chunks_mut(UPDATE_CHUNK))
+            .zip(previous.par_chunks_mut(UPDATE_CHUNK))
+            .for_each(|((((x, v), a), v0), ap)| serial(x, v, a, v0, ap));
     } else {
-        serial(y, rate, previous);
+        serial(x, v, a, start_v, previous);
+    }
+}
+
+/// The first half of the step for densities: `ρ₀ = ρ`, `ρ += dt/2 (3/2 D − 1/2 D_prev)`,
+/// `D_prev = D`.
+fn predict(rho: &mut [f64], d: &[f64], start: &mut [f64], previous: &mut Vec<f64>, half: f64) {
+    if previous.len() != d.len() {
+        copy_into(previous, d);
+    }
+    let serial = |rho: &mut [f64], d: &[f64], r0: &mut [f64], dp: &mut [f64]| {
+        for (((rho, d), r0), dp) in rho.iter_mut().zip(d).zip(r0).zip(dp) {
+            *r0 = *rho;
+            *rho += half * (1.5 * d - 0.5 * *dp);
+            *dp = *d;
+        }
+    };
+    if rho.len() >= PARALLEL_UPDATE {
+        rho.par_chunks_mut(UPDATE_CHUNK)
+            .zip(d.par_chunks(UPDATE_CHUNK))
+            .zip(start.par_chunks_mut(UPDATE_CHUNK))
+            .zip(previous.par_chunks_mut(UPDATE_CHUNK))
+            .for_each(|(((rho, d), r0), dp)| serial(rho, d, r0, dp));
+    } else {
+        serial(rho, d, start, previous);
+    }
+}
+
+/// The second half of the step for positions and velocities: `v = v₀ + dt a`,
+/// `x += dt/2 v`.
+fn kick_and_drift(x: &mut [f64], v: &mut [f64], start_v: &[f64], a: &[f64], dt: f64) {
+    let half = 0.5 * dt;
+    let serial = |x: &mut [f64], v: &mut [f64], v0: &[f64], a: &[f64]| {
+        for (((x, v), v0), a) in x.iter_mut().zip(v).zip(v0).zip(a) {
+            *v = v0 + dt * a;
+            *x += half * *v;
+        }
+    };
+    if x.len() >= PARALLEL_UPDATE {
+        x.par_chunks_mut(UPDATE_CHUNK)
+            .zip(v.par_chunks_mut(UPDATE_CHUNK))
+            .zip(start_v.par_chunks(UPDATE_CHUNK))
+            .zip(a.par_chunks(UPDATE_CHUNK))
+            .for_each(|(((x, v), v0), a)| serial(x, v, v0, a));
+    } else {
+        serial(x, v, start_v, a);
     }
 }
 

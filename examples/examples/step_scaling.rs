@@ -1,0 +1,148 @@
+//! Cost per particle-step against size and thread count, measured *interleaved*: every
+//! round times a few steps of each dam-break size on a 1-thread and on a 2-thread rayon
+//! pool, so a slow phase of a shared machine hits every configuration alike and the ratios
+//! (speed-up, growth of the cost from 5k to 80k fluid particles) stay meaningful where
+//! back-to-back criterion runs drift by ±20 %.
+//!
+//! The scheme is the benchmarks' (Ressac's default set: Wendland C2, Tait, α = 0.1, δ-SPH of
+//! Molteni & Colagrossi, generalised walls, the symplectic integrator with one right-hand-side
+//! evaluation per step).
+//!
+//! `cargo run --release -p ressac-examples --example step_scaling -- [ROUNDS] [n,n,...]`
+//! (defaults: 20 rounds, n = 50,100,200 particles across the column, 2n² fluid particles).
+
+use ressac_core::simulation::Simulation;
+use ressac_core::{DVec2, Scene};
+use std::time::Instant;
+
+const DAM_BREAK: &str = include_str!("../scenes/dam_break.toml");
+/// Steps timed per configuration and round.
+const STEPS_PER_ROUND: usize = 5;
+
+fn simulation(n: usize) -> Simulation<DVec2> {
+    ressac_examples::link_plugins();
+    let overrides: Vec<String> = vec![
+        format!("resolution.spacing={}", 0.146 / n as f64),
+        "kernel.type=\"WendlandC2\"".into(),
+        "integrator.type=\"Symplectic\"".into(),
+        "viscosity.alpha=0.1".into(),
+        "density_diffusion.type=\"MolteniColagrossi\"".into(),
+        "density_diffusion.delta=0.1".into(),
+        "wall.type=\"GeneralisedWall\"".into(),
+    ];
+    let scene = Scene::from_toml(DAM_BREAK, &overrides).expect("dam-break scene");
+    let mut sim = scene.build_2d().expect("dam-break build");
+    // The same start as the criterion benchmark: the column has begun to fall.
+    while sim.time < 0.02 {
+        sim.advance(0.02).expect("dam break runs");
+    }
+    sim
+}
+
+fn median(values: &mut [f64]) -> f64 {
+    values.sort_by(|a, b| a.total_cmp(b));
+    values[values.len() / 2]
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let rounds: usize = args.get(1).map_or(20, |a| a.parse().expect("ROUNDS"));
+    let sizes: Vec<usize> = args.get(2).map_or(vec![50, 100, 200], |a| {
+        a.split(',').map(|n| n.parse().expect("n")).collect()
+    });
+    let pools: Vec<rayon::ThreadPool> = [1, 2]
+        .iter()
+        .map(|&t| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(t)
+                .build()
+                .expect("thread pool")
+        })
+        .collect();
+    // One simulation per size and pool (identical states: the step is deterministic on any
+    // number of threads), so each keeps its own stage timings.
+    let mut sims: Vec<Vec<Simulation<DVec2>>> = sizes
+        .iter()
+        .map(|&n| pools.iter().map(|_| simulation(n)).collect())
+        .collect();
+    for per_pool in sims.iter_mut() {
+        for sim in per_pool.iter_mut() {
+            sim.stage_times = Default::default();
+        }
+    }
+    // times[size][pool]: seconds per step.
+    let mut times = vec![vec![Vec::new(); pools.len()]; sizes.len()];
+    for _ in 0..rounds {
+        for (per_pool_sims, per_pool) in sims.iter_mut().zip(times.iter_mut()) {
+            for ((pool, samples), sim) in pools
+                .iter()
+                .zip(per_pool.iter_mut())
+                .zip(per_pool_sims.iter_mut())
+            {
+                pool.install(|| {
+                    for _ in 0..STEPS_PER_ROUND {
+                        let start = Instant::now();
+                        sim.advance(f64::INFINITY).expect("dam break runs");
+                        samples.push(start.elapsed().as_secs_f64());
+                    }
+                });
+            }
+        }
+    }
+    println!(
+        "{rounds} rounds × {STEPS_PER_ROUND} steps per configuration, interleaved; median (min) of the step times"
+    );
+    println!("| particles (fluid) | threads | ms/step | particle-steps/s | fluid particle-steps/s | cost/particle-step vs smallest | speed-up |");
+    println!("|---|---|---|---|---|---|---|");
+    let mut base_cost = vec![0.0; pools.len()];
+    for (k, (per_pool_sims, per_pool)) in sims.iter().zip(times.iter_mut()).enumerate() {
+        let sim = &per_pool_sims[0];
+        let particles = sim.system.particles.len() as f64;
+        let fluid = sim.system.particles.fluid_count as f64;
+        let one_thread = median(&mut per_pool[0].clone());
+        for (p, samples) in per_pool.iter_mut().enumerate() {
+            let min = samples.iter().copied().fold(f64::INFINITY, f64::min);
+            let med = median(samples);
+            let cost = med / particles;
+            if k == 0 {
+                base_cost[p] = cost;
+            }
+            println!(
+                "| {particles} ({fluid}) | {} | {:.3} ({:.3}) | {:.3e} ({:.3e}) | {:.3e} | {:+.1} % | {} |",
+                pools[p].current_num_threads(),
+                med * 1e3,
+                min * 1e3,
+                particles / med,
+                particles / min,
+                fluid / med,
+                100.0 * (cost / base_cost[p] - 1.0),
+                if p == 0 {
+                    "–".to_string()
+                } else {
+                    format!("{:.2}", one_thread / med)
+                },
+            );
+        }
+    }
+    println!();
+    println!(
+        "Stage times per step, ms (sort; interaction pass; EOS and walls; integrator; watchdogs):"
+    );
+    for per_pool_sims in &sims {
+        for (sim, pool) in per_pool_sims.iter().zip(&pools) {
+            let steps = (rounds * STEPS_PER_ROUND) as f64;
+            let t = &sim.stage_times;
+            let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3 / steps;
+            println!(
+                "{} particles, {} threads: {:.3}; {:.3}; {:.3}; {:.3}; {:.3}",
+                sim.system.particles.len(),
+                pool.current_num_threads(),
+                ms(t.neighbour_search),
+                ms(t.interaction),
+                ms(t.boundaries),
+                ms(t.integration),
+                ms(t.watchdogs)
+            );
+        }
+    }
+}
