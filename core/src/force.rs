@@ -24,6 +24,11 @@ use serde::{Deserialize, Serialize};
 
 /// Smallest number of particles a rayon task handles.
 pub const MIN_CHUNK: usize = 512;
+/// Largest number of particles a rayon task handles. Rayon's adaptive splitting alone leaves
+/// about a quarter of the particles per task on 2 threads; on a shared machine, a thread
+/// descheduled in the middle of such a task holds the whole pass back, while smaller tasks
+/// let the other thread steal the rest.
+pub const MAX_CHUNK: usize = 2048;
 
 /// What the interaction pass reads.
 pub struct PassInput<'a, V: Vector> {
@@ -404,6 +409,7 @@ where
             .zip(output.neighbours[..nf].par_iter_mut())
             .enumerate()
             .with_min_len(MIN_CHUNK)
+            .with_max_len(MAX_CHUNK)
             .fold(PassStats::empty, |stats, (i, ((acc, rate), count))| {
                 let (a, d, s) = self.fluid_particle(i, input);
                 *acc = a;

@@ -35,11 +35,15 @@
 //!   [`Kernel::shape_derivative`] is `f'(q)` (≤ 0 for a bell-shaped kernel),
 //!   [`Kernel::support`] the cut-off in units of h (`f(q) = 0` beyond), and
 //!   [`Kernel::normalisation`] `σ_d` so that `∫ W dV = 1` in `d` = 1, 2, 3 dimensions. The
-//!   pass uses `∇_i W_ij = F(r) (x_i − x_j)` with `F(r) = σ_d / h^(d+1) · f'(q) / r`
+//!   pass uses `∇_i W_ij = F(r) (x_i − x_j)` with `F(r) = σ_d / h^(d+2) · f'(q) / q`
 //!   ([`KernelEval::gradient_factor`]); `F ≤ 0`, so `∇_i W_ij` points from i towards j.
+//!   `f'(q)/q` comes from [`Kernel::shape_derivative_over_q`], which divides by default;
+//!   override it when `f'` has a factor q (Wendland C2's is `−5 (1 − q/2)³`) to save a
+//!   division per pair.
 //! - **Interaction pass** ([`crate::force`]): continuity
 //!   `dρ_i/dt = Σ_j m_j (v_i − v_j)·∇_i W_ij`, momentum
-//!   `dv_i/dt = g − Σ_j m_j (p_i/ρ_i² + p_j/ρ_j²) ∇_i W_ij + viscosity`. An
+//!   `dv_i/dt = g − Σ_j m_j (p_i/ρ_i² + p_j/ρ_j²) ∇_i W_ij + viscosity` (`p/ρ²` of every
+//!   particle is [`PassInput::pressure_term`], computed once per evaluation). An
 //!   [`ExtraPairPass::add`] *adds* its `dv_i/dt` (m/s²) and `dρ_i/dt` (kg/m³/s) to the fluid
 //!   entries `0..fluid_count` of [`PassOutput`]; it must not overwrite them, and it should be
 //!   a gather (each particle sums over its own neighbours and writes only its own entry) so it
@@ -388,12 +392,14 @@
 //! [`Kernel`]: crate::kernel::Kernel
 //! [`Kernel::shape`]: crate::kernel::Kernel::shape
 //! [`Kernel::shape_derivative`]: crate::kernel::Kernel::shape_derivative
+//! [`Kernel::shape_derivative_over_q`]: crate::kernel::Kernel::shape_derivative_over_q
 //! [`Kernel::support`]: crate::kernel::Kernel::support
 //! [`Kernel::normalisation`]: crate::kernel::Kernel::normalisation
 //! [`KernelPlugin`]: crate::kernel::KernelPlugin
 //! [`DynKernel`]: crate::kernel::DynKernel
 //! [`clone_via_json`]: crate::scene::clone_via_json
 //! [`KernelEval::gradient_factor`]: crate::kernel::KernelEval::gradient_factor
+//! [`PassInput::pressure_term`]: crate::force::PassInput::pressure_term
 //! [`EquationOfState`]: crate::eos::EquationOfState
 //! [`EquationOfState::pressure`]: crate::eos::EquationOfState::pressure
 //! [`EquationOfState::density`]: crate::eos::EquationOfState::density

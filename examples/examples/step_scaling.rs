@@ -8,11 +8,19 @@
 //! Molteni & Colagrossi, generalised walls, the symplectic integrator with one right-hand-side
 //! evaluation per step).
 //!
+//! A second table compares, the same way, the interaction pass built from the scene file
+//! (run-time plugin selection, `Box<dyn ForceModel>`) with the same plugins chosen in Rust
+//! code (`FusedPass<WendlandC2, ArtificialViscosity, DensityDiffusion>`).
+//!
 //! `cargo run --release -p ressac-examples --example step_scaling -- [ROUNDS] [n,n,...]`
 //! (defaults: 20 rounds, n = 50,100,200 particles across the column, 2n² fluid particles).
 
+use ressac_core::force::{FusedPass, PassInput, PassOutput};
+use ressac_core::kernel::KernelEval;
+use ressac_core::pair_terms::{ArtificialViscosity, DensityDiffusion};
 use ressac_core::simulation::Simulation;
 use ressac_core::{DVec2, Scene};
+use ressac_kernels::WendlandC2;
 use std::time::Instant;
 
 const DAM_BREAK: &str = include_str!("../scenes/dam_break.toml");
@@ -20,6 +28,10 @@ const DAM_BREAK: &str = include_str!("../scenes/dam_break.toml");
 const STEPS_PER_ROUND: usize = 5;
 
 fn simulation(n: usize) -> Simulation<DVec2> {
+    scene_and_simulation(n).1
+}
+
+fn scene_and_simulation(n: usize) -> (Scene, Simulation<DVec2>) {
     ressac_examples::link_plugins();
     let overrides: Vec<String> = vec![
         format!("resolution.spacing={}", 0.146 / n as f64),
@@ -36,12 +48,104 @@ fn simulation(n: usize) -> Simulation<DVec2> {
     while sim.time < 0.02 {
         sim.advance(0.02).expect("dam break runs");
     }
-    sim
+    (scene, sim)
+}
+
+/// Interleaved timing of the run-time selected pass against the hard-coded one, on 2 threads.
+fn plugin_selection(rounds: usize, sizes: &[usize]) {
+    use ressac_core::force::ForceModel;
+    println!();
+    println!("Interaction pass, run-time selection against plugins chosen in Rust code (2 threads; median (min) ms):");
+    println!("| particles | scene file | Rust code | difference of medians | of minima |");
+    println!("|---|---|---|---|---|");
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .expect("thread pool");
+    for &n in sizes {
+        let (scene, sim) = scene_and_simulation(n);
+        let spec = scene.force_spec();
+        let hard_coded = FusedPass {
+            kernel: KernelEval::new(WendlandC2, spec.smoothing_length, 2),
+            viscosity: ArtificialViscosity {
+                alpha: 0.1,
+                beta: 0.0,
+            },
+            diffusion: DensityDiffusion {
+                coefficient: 0.1 * spec.smoothing_length * spec.reference_sound_speed,
+                hydrostatic_gradient: DVec2::ZERO,
+            },
+            description: String::new(),
+        };
+        let s = &sim.system;
+        let p = &s.particles;
+        let input = PassInput {
+            grid: &s.grid,
+            fluid_count: p.fluid_count,
+            position: &p.position,
+            velocity: &p.velocity,
+            density: &p.density,
+            pressure: &p.pressure,
+            pressure_term: &p.pressure_term,
+            sound_speed: &p.sound_speed,
+            mass: &p.mass,
+            body_acceleration: DVec2::new(0.0, -9.81),
+            boundary_in_sums: true,
+            boundary_density_evolves: false,
+            wall_viscosity: true,
+            viscous_velocity: &p.viscous_velocity,
+        };
+        let (mut acceleration, mut density_rate, mut neighbours) = (
+            p.acceleration.clone(),
+            p.density_rate.clone(),
+            p.neighbours.clone(),
+        );
+        let (mut dynamic, mut fixed) = (Vec::new(), Vec::new());
+        pool.install(|| {
+            for _ in 0..rounds {
+                for _ in 0..3 {
+                    let mut output = PassOutput {
+                        acceleration: &mut acceleration,
+                        density_rate: &mut density_rate,
+                        neighbours: &mut neighbours,
+                    };
+                    let start = Instant::now();
+                    s.force.evaluate(&input, &mut output);
+                    dynamic.push(start.elapsed().as_secs_f64());
+                    let start = Instant::now();
+                    <FusedPass<_, _, _> as ForceModel<DVec2>>::evaluate(
+                        &hard_coded,
+                        &input,
+                        &mut output,
+                    );
+                    fixed.push(start.elapsed().as_secs_f64());
+                }
+            }
+        });
+        let min = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
+        let (dmin, fmin) = (min(&dynamic), min(&fixed));
+        let (dmed, fmed) = (median(&mut dynamic), median(&mut fixed));
+        println!(
+            "| {} | {:.3} ({:.3}) | {:.3} ({:.3}) | {:+.1} % | {:+.1} % |",
+            p.len(),
+            dmed * 1e3,
+            dmin * 1e3,
+            fmed * 1e3,
+            fmin * 1e3,
+            100.0 * (dmed / fmed - 1.0),
+            100.0 * (dmin / fmin - 1.0)
+        );
+    }
 }
 
 fn median(values: &mut [f64]) -> f64 {
+    quantile(values, 0.5)
+}
+
+/// The q-quantile (nearest rank) of the samples.
+fn quantile(values: &mut [f64], q: f64) -> f64 {
     values.sort_by(|a, b| a.total_cmp(b));
-    values[values.len() / 2]
+    values[((values.len() - 1) as f64 * q).round() as usize]
 }
 
 fn main() {
@@ -92,34 +196,42 @@ fn main() {
     println!(
         "{rounds} rounds × {STEPS_PER_ROUND} steps per configuration, interleaved; median (min) of the step times"
     );
-    println!("| particles (fluid) | threads | ms/step | particle-steps/s | fluid particle-steps/s | cost/particle-step vs smallest | speed-up |");
+    println!("| particles (fluid) | threads | ms/step: median (min) [lower quartile] | particle-steps/s: median (min) [lower quartile] | fluid particle-steps/s (median) | cost/particle-step vs smallest: median [lower quartile] | speed-up: median [lower quartile] |");
     println!("|---|---|---|---|---|---|---|");
     let mut base_cost = vec![0.0; pools.len()];
+    let mut base_quartile_cost = vec![0.0; pools.len()];
     for (k, (per_pool_sims, per_pool)) in sims.iter().zip(times.iter_mut()).enumerate() {
         let sim = &per_pool_sims[0];
         let particles = sim.system.particles.len() as f64;
         let fluid = sim.system.particles.fluid_count as f64;
         let one_thread = median(&mut per_pool[0].clone());
+        let one_thread_quartile = quantile(&mut per_pool[0].clone(), 0.25);
         for (p, samples) in per_pool.iter_mut().enumerate() {
             let min = samples.iter().copied().fold(f64::INFINITY, f64::min);
             let med = median(samples);
+            let quartile = quantile(samples, 0.25);
             let cost = med / particles;
+            let quartile_cost = quartile / particles;
             if k == 0 {
                 base_cost[p] = cost;
+                base_quartile_cost[p] = quartile_cost;
             }
             println!(
-                "| {particles} ({fluid}) | {} | {:.3} ({:.3}) | {:.3e} ({:.3e}) | {:.3e} | {:+.1} % | {} |",
+                "| {particles} ({fluid}) | {} | {:.3} ({:.3}) [{:.3}] | {:.3e} ({:.3e}) [{:.3e}] | {:.3e} | {:+.1} % [{:+.1} %] | {} |",
                 pools[p].current_num_threads(),
                 med * 1e3,
                 min * 1e3,
+                quartile * 1e3,
                 particles / med,
                 particles / min,
+                particles / quartile,
                 fluid / med,
                 100.0 * (cost / base_cost[p] - 1.0),
+                100.0 * (quartile_cost / base_quartile_cost[p] - 1.0),
                 if p == 0 {
                     "–".to_string()
                 } else {
-                    format!("{:.2}", one_thread / med)
+                    format!("{:.2} [{:.2}]", one_thread / med, one_thread_quartile / quartile)
                 },
             );
         }
@@ -145,4 +257,5 @@ fn main() {
             );
         }
     }
+    plugin_selection(rounds, &sizes);
 }
