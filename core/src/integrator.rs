@@ -55,9 +55,10 @@ pub trait Integrator: Debug + Send + Sync {
 
 /// Applies a reorder (see [`Integrator::reorder`]) to a per-particle array of `stride`
 /// values per particle, when it covers those particles (`scratch` is reused between calls).
-/// Long arrays are gathered and copied back in parallel chunks.
+/// Long arrays are gathered in parallel chunks; an array that holds exactly the reordered
+/// particles is swapped with the scratch instead of copied back.
 pub fn reorder_strided(
-    values: &mut [f64],
+    values: &mut Vec<f64>,
     first: usize,
     order: &[u32],
     stride: usize,
@@ -67,10 +68,14 @@ pub fn reorder_strided(
     if order.is_empty() || end > values.len() {
         return;
     }
-    let block = &mut values[first * stride..end];
-    if scratch.len() < block.len() {
-        scratch.resize(block.len(), 0.0);
+    let whole = first == 0 && end == values.len();
+    if scratch.len() < end - first * stride {
+        scratch.resize(end - first * stride, 0.0);
     }
+    if whole {
+        scratch.truncate(end);
+    }
+    let block = &values[first * stride..end];
     let buffer = &mut scratch[..block.len()];
     match stride {
         1 => crate::particles::gather(buffer, block, order),
@@ -83,13 +88,19 @@ pub fn reorder_strided(
             }
         }
     }
-    if block.len() < 2 * crate::particles::SORT_CHUNK {
-        block.copy_from_slice(buffer);
+    if whole {
+        std::mem::swap(values, scratch);
     } else {
-        block
-            .par_chunks_mut(crate::particles::SORT_CHUNK)
-            .zip(buffer.par_chunks(crate::particles::SORT_CHUNK))
-            .for_each(|(b, s)| b.copy_from_slice(s));
+        let block = &mut values[first * stride..end];
+        let buffer = &scratch[..block.len()];
+        if block.len() < 2 * crate::particles::SORT_CHUNK {
+            block.copy_from_slice(buffer);
+        } else {
+            block
+                .par_chunks_mut(crate::particles::SORT_CHUNK)
+                .zip(buffer.par_chunks(crate::particles::SORT_CHUNK))
+                .for_each(|(b, s)| b.copy_from_slice(s));
+        }
     }
 }
 

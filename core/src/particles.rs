@@ -101,6 +101,10 @@ impl<V: Vector> Particles<V> {
     /// permuting them would be wasted memory traffic.
     pub fn permute(&mut self, range: std::ops::Range<usize>, order: &[u32]) {
         debug_assert_eq!(order.len(), range.len());
+        if range.start == 0 && 2 * range.len() >= self.len() && range.len() >= 2 * SORT_CHUNK {
+            self.permute_leading(range.len(), order);
+            return;
+        }
         let s = &mut self.scratch;
         permute_vec(&mut self.position, &mut s.position, range.clone(), order);
         permute_vec(&mut self.velocity, &mut s.velocity, range.clone(), order);
@@ -137,6 +141,77 @@ impl<V: Vector> Particles<V> {
     }
 }
 
+impl<V: Vector> Particles<V> {
+    /// [`Particles::permute`] of the leading `m` particles (the fluid, most of the array),
+    /// with every field gathered in one parallel region: each region is a barrier that both
+    /// threads must reach, so eight of them cost more than the gathers on a small problem.
+    fn permute_leading(&mut self, m: usize, order: &[u32]) {
+        let s = &mut self.scratch;
+        fit_spare(&mut s.position, &self.position);
+        fit_spare(&mut s.velocity, &self.velocity);
+        fit_spare(&mut s.acceleration, &self.acceleration);
+        fit_spare(&mut s.density, &self.density);
+        fit_spare(&mut s.density_rate, &self.density_rate);
+        fit_spare(&mut s.mass, &self.mass);
+        fit_spare(&mut s.id, &self.id);
+        fit_spare(&mut s.body, &self.body);
+        let c = SORT_CHUNK;
+        (
+            s.position[..m].par_chunks_mut(c),
+            s.velocity[..m].par_chunks_mut(c),
+            s.acceleration[..m].par_chunks_mut(c),
+            s.density[..m].par_chunks_mut(c),
+            s.density_rate[..m].par_chunks_mut(c),
+            s.mass[..m].par_chunks_mut(c),
+            s.id[..m].par_chunks_mut(c),
+            s.body[..m].par_chunks_mut(c),
+            order.par_chunks(c),
+        )
+            .into_par_iter()
+            .for_each(|(x, v, a, rho, rate, mass, id, body, o)| {
+                gather_serial(x, &self.position, o);
+                gather_serial(v, &self.velocity, o);
+                gather_serial(a, &self.acceleration, o);
+                gather_serial(rho, &self.density, o);
+                gather_serial(rate, &self.density_rate, o);
+                gather_serial(mass, &self.mass, o);
+                gather_serial(id, &self.id, o);
+                gather_serial(body, &self.body, o);
+            });
+        swap_with_tail(&mut self.position, &mut s.position, m);
+        swap_with_tail(&mut self.velocity, &mut s.velocity, m);
+        swap_with_tail(&mut self.acceleration, &mut s.acceleration, m);
+        swap_with_tail(&mut self.density, &mut s.density, m);
+        swap_with_tail(&mut self.density_rate, &mut s.density_rate, m);
+        swap_with_tail(&mut self.mass, &mut s.mass, m);
+        swap_with_tail(&mut self.id, &mut s.id, m);
+        swap_with_tail(&mut self.body, &mut s.body, m);
+    }
+}
+
+/// Sizes a spare buffer like its field (once: a no-op between sorts).
+fn fit_spare<T: Copy>(spare: &mut Vec<T>, data: &[T]) {
+    if spare.len() != data.len() {
+        spare.clear();
+        spare.extend_from_slice(data);
+    }
+}
+
+/// Copies the unpermuted tail `data[m..]` into the spare, whose head holds the permuted
+/// values, and swaps the two.
+fn swap_with_tail<T: Copy>(data: &mut Vec<T>, spare: &mut Vec<T>, m: usize) {
+    spare[m..].copy_from_slice(&data[m..]);
+    std::mem::swap(data, spare);
+}
+
+/// `target[k] = source[order[k]]`.
+#[inline]
+fn gather_serial<T: Copy>(target: &mut [T], source: &[T], order: &[u32]) {
+    for (t, &k) in target.iter_mut().zip(order) {
+        *t = source[k as usize];
+    }
+}
+
 /// One spare buffer per permuted field: a sort gathers a field into its spare and swaps the
 /// two, so the spares only hold stale values between sorts.
 #[derive(Clone, Debug, Default)]
@@ -159,18 +234,13 @@ pub const SORT_CHUNK: usize = 8192;
 
 /// `target[k] = source[order[k]]`, in parallel chunks for long arrays.
 pub fn gather<T: Copy + Send + Sync>(target: &mut [T], source: &[T], order: &[u32]) {
-    let serial = |target: &mut [T], order: &[u32]| {
-        for (t, &k) in target.iter_mut().zip(order) {
-            *t = source[k as usize];
-        }
-    };
     if target.len() < 2 * SORT_CHUNK {
-        serial(target, order);
+        gather_serial(target, source, order);
     } else {
         target
             .par_chunks_mut(SORT_CHUNK)
             .zip(order.par_chunks(SORT_CHUNK))
-            .for_each(|(t, o)| serial(t, o));
+            .for_each(|(t, o)| gather_serial(t, source, o));
     }
 }
 
@@ -188,11 +258,7 @@ fn permute_vec<T: Copy + Send + Sync>(
     if range.is_empty() {
         return;
     }
-    if spare.len() != n {
-        // First sort (or a changed particle count): size the spare once.
-        spare.clear();
-        spare.extend_from_slice(data);
-    }
+    fit_spare(spare, data);
     gather(&mut spare[range.clone()], &data[range.clone()], order);
     if 2 * range.len() >= n {
         spare[..range.start].copy_from_slice(&data[..range.start]);

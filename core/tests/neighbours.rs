@@ -103,3 +103,66 @@ fn a_large_permutation_moves_every_field_with_its_particle() {
         assert_eq!(particles.id[k], from);
     }
 }
+
+#[test]
+fn permuting_the_fluid_then_the_walls_moves_every_field_and_leaves_the_other_set() {
+    // 30 000 fluid particles (the one-region gather of a long leading range) and 3 000 wall
+    // particles (the per-field path); the integrator's reorder helper follows the same order.
+    use rand::seq::SliceRandom;
+    use ressac_core::particles::{Particles, FLUID_BODY};
+    let (nf, nb) = (30_000usize, 3_000usize);
+    let mut particles = Particles::<DVec2>::default();
+    for i in 0..nf + nb {
+        let x = i as f64;
+        let body = if i < nf { FLUID_BODY } else { (i % 7) as u16 };
+        particles.push(
+            DVec2::new(x, -x),
+            DVec2::new(2.0 * x, 0.5),
+            1000.0 + x,
+            x,
+            body,
+        );
+        particles.acceleration[i] = DVec2::new(-x, 3.0 * x);
+        particles.density_rate[i] = 0.25 * x;
+    }
+    let check = |p: &Particles<DVec2>, k: usize, from: usize| {
+        let x = from as f64;
+        assert_eq!(p.position[k], DVec2::new(x, -x), "slot {k}");
+        assert_eq!(p.velocity[k], DVec2::new(2.0 * x, 0.5));
+        assert_eq!(p.acceleration[k], DVec2::new(-x, 3.0 * x));
+        assert_eq!(p.density[k], 1000.0 + x);
+        assert_eq!(p.density_rate[k], 0.25 * x);
+        assert_eq!(p.mass[k], x);
+        assert_eq!(p.id[k], from as u32);
+        let body = if from < nf {
+            FLUID_BODY
+        } else {
+            (from % 7) as u16
+        };
+        assert_eq!(p.body[k], body);
+    };
+    let mut rng = rand::rngs::StdRng::seed_from_u64(5);
+    let mut fluid_order: Vec<u32> = (0..nf as u32).collect();
+    fluid_order.shuffle(&mut rng);
+    particles.permute(0..nf, &fluid_order);
+    let mut history: Vec<f64> = (0..nf).flat_map(|i| [i as f64, -(i as f64)]).collect();
+    let mut spare = Vec::new();
+    ressac_core::integrator::reorder_strided(&mut history, 0, &fluid_order, 2, &mut spare);
+    for (k, &from) in fluid_order.iter().enumerate() {
+        check(&particles, k, from as usize);
+        assert_eq!(history[2 * k], from as f64);
+        assert_eq!(history[2 * k + 1], -(from as f64));
+    }
+    for k in nf..nf + nb {
+        check(&particles, k, k);
+    }
+    let mut wall_order: Vec<u32> = (0..nb as u32).collect();
+    wall_order.shuffle(&mut rng);
+    particles.permute(nf..nf + nb, &wall_order);
+    for (k, &from) in fluid_order.iter().enumerate() {
+        check(&particles, k, from as usize);
+    }
+    for (k, &from) in wall_order.iter().enumerate() {
+        check(&particles, nf + k, nf + from as usize);
+    }
+}

@@ -46,8 +46,9 @@ pub struct Symplectic {
     previous_density_rate: Vec<f64>,
     #[serde(skip)]
     primed: bool,
+    /// Spare buffers of the reorder (see `reorder_strided`), one per reordered array.
     #[serde(skip)]
-    reorder_scratch: Vec<f64>,
+    reorder_scratch: [Vec<f64>; 2],
 }
 
 #[typetag::serde(name = "Symplectic")]
@@ -105,9 +106,21 @@ impl Integrator for Symplectic {
         Ok(())
     }
     fn reorder(&mut self, first: usize, order: &[u32], dim: usize) {
-        let scratch = &mut self.reorder_scratch;
-        reorder_strided(&mut self.previous_acceleration, first, order, dim, scratch);
-        reorder_strided(&mut self.previous_density_rate, first, order, 1, scratch);
+        let [acceleration_spare, density_spare] = &mut self.reorder_scratch;
+        reorder_strided(
+            &mut self.previous_acceleration,
+            first,
+            order,
+            dim,
+            acceleration_spare,
+        );
+        reorder_strided(
+            &mut self.previous_density_rate,
+            first,
+            order,
+            1,
+            density_spare,
+        );
     }
 }
 
