@@ -14,59 +14,12 @@
 //! interaction.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use ressac_core::force::{FusedPass, PassInput, PassOutput};
-use ressac_core::kernel::KernelEval;
+use ressac_core::force::{FusedPass, PassOutput};
 use ressac_core::neighbours::{kd_tree_pairs, ParticleSet};
-use ressac_core::pair_terms::{ArtificialViscosity, DensityDiffusion};
 use ressac_core::simulation::Simulation;
-use ressac_core::{DVec2, Scene};
-use ressac_kernels::WendlandC2;
+use ressac_core::DVec2;
+use ressac_examples::bench_case;
 use std::time::Duration;
-
-const DAM_BREAK: &str = include_str!("../scenes/dam_break.toml");
-
-/// The dam break with `n` particles across the column (2n² fluid particles), default scheme.
-fn simulation(n: usize) -> (Scene, Simulation<DVec2>) {
-    ressac_examples::link_plugins();
-    let overrides: Vec<String> = [
-        format!("resolution.spacing={}", 0.146 / n as f64),
-        "kernel.type=\"WendlandC2\"".into(),
-        "integrator.type=\"Symplectic\"".into(),
-        "viscosity.alpha=0.1".into(),
-        "density_diffusion.type=\"MolteniColagrossi\"".into(),
-        "density_diffusion.delta=0.1".into(),
-        "wall.type=\"GeneralisedWall\"".into(),
-    ]
-    .to_vec();
-    let scene = Scene::from_toml(DAM_BREAK, &overrides).unwrap();
-    let mut sim = scene.build_2d().unwrap();
-    // Let the column start to fall so the neighbourhoods are not a perfect lattice.
-    while sim.time < 0.02 {
-        sim.advance(0.02).unwrap();
-    }
-    (scene, sim)
-}
-
-fn input(sim: &Simulation<DVec2>) -> PassInput<'_, DVec2> {
-    let s = &sim.system;
-    let p = &s.particles;
-    PassInput {
-        grid: &s.grid,
-        fluid_count: p.fluid_count,
-        position: &p.position,
-        velocity: &p.velocity,
-        density: &p.density,
-        pressure: &p.pressure,
-        pressure_term: &p.pressure_term,
-        sound_speed: &p.sound_speed,
-        mass: &p.mass,
-        body_acceleration: DVec2::new(0.0, -9.81),
-        boundary_in_sums: true,
-        boundary_density_evolves: false,
-        wall_viscosity: true,
-        viscous_velocity: &p.viscous_velocity,
-    }
-}
 
 /// Output buffers of the interaction pass, apart from the simulation's own.
 struct Buffers {
@@ -98,7 +51,7 @@ fn benches(c: &mut Criterion) {
     {
         for n in [50usize, 100, 200] {
             {
-                let (scene, mut sim) = simulation(n);
+                let (scene, mut sim) = bench_case::dam_break(n);
                 let particles = sim.system.particles.len() as u64;
                 let fluid = sim.system.particles.fluid_count;
                 let tag = format!("{}k_particles/{threads}_threads", particles / 1000);
@@ -150,27 +103,15 @@ fn benches(c: &mut Criterion) {
                 let stats = sim
                     .system
                     .force
-                    .evaluate(&input(&sim), &mut buffers.output());
+                    .evaluate(&bench_case::pass_input(&sim), &mut buffers.output());
                 group.throughput(Throughput::Elements(particles));
                 group.bench_function(BenchmarkId::new("interaction_pass", &tag), |b| {
-                    let inp = input(&sim);
+                    let inp = bench_case::pass_input(&sim);
                     b.iter(|| sim.system.force.evaluate(&inp, &mut buffers.output()))
                 });
-                let spec = scene.force_spec();
-                let static_pass = FusedPass {
-                    kernel: KernelEval::new(WendlandC2, spec.smoothing_length, 2),
-                    viscosity: ArtificialViscosity {
-                        alpha: 0.1,
-                        beta: 0.0,
-                    },
-                    diffusion: DensityDiffusion {
-                        coefficient: 0.1 * spec.smoothing_length * spec.reference_sound_speed,
-                        hydrostatic_gradient: DVec2::ZERO,
-                    },
-                    description: String::new(),
-                };
+                let static_pass = bench_case::hard_coded_pass(&scene);
                 group.bench_function(BenchmarkId::new("interaction_pass_static", &tag), |b| {
-                    let inp = input(&sim);
+                    let inp = bench_case::pass_input(&sim);
                     b.iter(|| {
                         use ressac_core::force::ForceModel;
                         <FusedPass<_, _, _> as ForceModel<DVec2>>::evaluate(
@@ -182,7 +123,7 @@ fn benches(c: &mut Criterion) {
                 });
                 group.throughput(Throughput::Elements(stats.interactions));
                 group.bench_function(BenchmarkId::new("interaction_pass_pairs", &tag), |b| {
-                    let inp = input(&sim);
+                    let inp = bench_case::pass_input(&sim);
                     b.iter(|| sim.system.force.evaluate(&inp, &mut buffers.output()))
                 });
 

@@ -15,40 +15,17 @@
 //! `cargo run --release -p ressac-examples --example step_scaling -- [ROUNDS] [n,n,...]`
 //! (defaults: 20 rounds, n = 50,100,200 particles across the column, 2n² fluid particles).
 
-use ressac_core::force::{FusedPass, PassInput, PassOutput};
-use ressac_core::kernel::KernelEval;
-use ressac_core::pair_terms::{ArtificialViscosity, DensityDiffusion};
+use ressac_core::force::{FusedPass, PassOutput};
 use ressac_core::simulation::Simulation;
-use ressac_core::{DVec2, Scene};
-use ressac_kernels::WendlandC2;
+use ressac_core::DVec2;
+use ressac_examples::bench_case;
 use std::time::Instant;
 
-const DAM_BREAK: &str = include_str!("../scenes/dam_break.toml");
 /// Steps timed per configuration and round.
 const STEPS_PER_ROUND: usize = 5;
 
 fn simulation(n: usize) -> Simulation<DVec2> {
-    scene_and_simulation(n).1
-}
-
-fn scene_and_simulation(n: usize) -> (Scene, Simulation<DVec2>) {
-    ressac_examples::link_plugins();
-    let overrides: Vec<String> = vec![
-        format!("resolution.spacing={}", 0.146 / n as f64),
-        "kernel.type=\"WendlandC2\"".into(),
-        "integrator.type=\"Symplectic\"".into(),
-        "viscosity.alpha=0.1".into(),
-        "density_diffusion.type=\"MolteniColagrossi\"".into(),
-        "density_diffusion.delta=0.1".into(),
-        "wall.type=\"GeneralisedWall\"".into(),
-    ];
-    let scene = Scene::from_toml(DAM_BREAK, &overrides).expect("dam-break scene");
-    let mut sim = scene.build_2d().expect("dam-break build");
-    // The same start as the criterion benchmark: the column has begun to fall.
-    while sim.time < 0.02 {
-        sim.advance(0.02).expect("dam break runs");
-    }
-    (scene, sim)
+    bench_case::dam_break(n).1
 }
 
 /// Interleaved timing of the run-time selected pass against the hard-coded one, on 2 threads.
@@ -63,38 +40,11 @@ fn plugin_selection(rounds: usize, sizes: &[usize]) {
         .build()
         .expect("thread pool");
     for &n in sizes {
-        let (scene, sim) = scene_and_simulation(n);
-        let spec = scene.force_spec();
-        let hard_coded = FusedPass {
-            kernel: KernelEval::new(WendlandC2, spec.smoothing_length, 2),
-            viscosity: ArtificialViscosity {
-                alpha: 0.1,
-                beta: 0.0,
-            },
-            diffusion: DensityDiffusion {
-                coefficient: 0.1 * spec.smoothing_length * spec.reference_sound_speed,
-                hydrostatic_gradient: DVec2::ZERO,
-            },
-            description: String::new(),
-        };
+        let (scene, sim) = bench_case::dam_break(n);
+        let hard_coded = bench_case::hard_coded_pass(&scene);
+        let input = bench_case::pass_input(&sim);
         let s = &sim.system;
         let p = &s.particles;
-        let input = PassInput {
-            grid: &s.grid,
-            fluid_count: p.fluid_count,
-            position: &p.position,
-            velocity: &p.velocity,
-            density: &p.density,
-            pressure: &p.pressure,
-            pressure_term: &p.pressure_term,
-            sound_speed: &p.sound_speed,
-            mass: &p.mass,
-            body_acceleration: DVec2::new(0.0, -9.81),
-            boundary_in_sums: true,
-            boundary_density_evolves: false,
-            wall_viscosity: true,
-            viscous_velocity: &p.viscous_velocity,
-        };
         let (mut acceleration, mut density_rate, mut neighbours) = (
             p.acceleration.clone(),
             p.density_rate.clone(),

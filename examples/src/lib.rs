@@ -1,6 +1,7 @@
 //! The `ressac` command line's library: running a scene file (SPH or VOF) into a run folder,
 //! the error metrics against experiment and reference, and the reports.
 
+pub mod bench_case;
 pub mod metrics;
 pub mod plots;
 pub mod stability;

@@ -1,0 +1,73 @@
+//! The benchmark case shared by the criterion benchmarks (`benches/sph.rs`) and the
+//! `step_scaling` example: the dam break with Ressac's default plugin set at a chosen
+//! resolution, the interaction pass's input for its current state, and the same pass with
+//! its plugins chosen in Rust code.
+
+use crate::validate::RESSAC_SET;
+use ressac_core::force::{FusedPass, PassInput};
+use ressac_core::kernel::KernelEval;
+use ressac_core::pair_terms::{ArtificialViscosity, DensityDiffusion};
+use ressac_core::simulation::Simulation;
+use ressac_core::{DVec2, Scene};
+use ressac_kernels::WendlandC2;
+
+const DAM_BREAK: &str = include_str!("../scenes/dam_break.toml");
+
+/// The dam break with `n` particles across the column (2n² fluid particles) and Ressac's
+/// default set (Wendland C2, Tait, α = 0.1, δ-SPH of Molteni & Colagrossi, generalised
+/// walls, symplectic integrator with one evaluation per step), advanced to t = 0.02 s so
+/// the column has begun to fall and the neighbourhoods are no longer a perfect lattice.
+pub fn dam_break(n: usize) -> (Scene, Simulation<DVec2>) {
+    crate::link_plugins();
+    let mut overrides = vec![format!("resolution.spacing={}", 0.146 / n as f64)];
+    overrides.extend(RESSAC_SET.iter().map(|s| s.to_string()));
+    let scene = Scene::from_toml(DAM_BREAK, &overrides).expect("the dam-break scene parses");
+    let mut sim = scene.build_2d().expect("the dam-break scene builds");
+    while sim.time < 0.02 {
+        sim.advance(0.02).expect("the dam break runs");
+    }
+    (scene, sim)
+}
+
+/// The interaction pass's input for the simulation's current state, with the flags of its
+/// wall model and the body acceleration at its current time.
+pub fn pass_input(sim: &Simulation<DVec2>) -> PassInput<'_, DVec2> {
+    let s = &sim.system;
+    let p = &s.particles;
+    PassInput {
+        grid: &s.grid,
+        fluid_count: p.fluid_count,
+        position: &p.position,
+        velocity: &p.velocity,
+        density: &p.density,
+        pressure: &p.pressure,
+        pressure_term: &p.pressure_term,
+        sound_speed: &p.sound_speed,
+        mass: &p.mass,
+        body_acceleration: s.body_acceleration(sim.time),
+        boundary_in_sums: s.wall.boundary_in_sums(),
+        boundary_density_evolves: s.wall.boundary_density_evolves(),
+        wall_viscosity: s.wall.wall_viscosity(),
+        viscous_velocity: &p.viscous_velocity,
+    }
+}
+
+/// The interaction pass of [`dam_break`] with its plugins chosen in Rust code instead of in
+/// the scene file (the reference of the plugin-selection benchmark).
+pub fn hard_coded_pass(
+    scene: &Scene,
+) -> FusedPass<WendlandC2, ArtificialViscosity, DensityDiffusion<DVec2>> {
+    let spec = scene.force_spec();
+    FusedPass {
+        kernel: KernelEval::new(WendlandC2, spec.smoothing_length, 2),
+        viscosity: ArtificialViscosity {
+            alpha: 0.1,
+            beta: 0.0,
+        },
+        diffusion: DensityDiffusion {
+            coefficient: 0.1 * spec.smoothing_length * spec.reference_sound_speed,
+            hydrostatic_gradient: DVec2::ZERO,
+        },
+        description: String::new(),
+    }
+}
