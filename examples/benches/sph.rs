@@ -1,7 +1,7 @@
 //! Criterion benchmarks of the SPH loop on the dam break (Ressac's default scheme: Wendland
-//! C2, δ-SPH of Molteni & Colagrossi, artificial viscosity, symplectic integrator with one
-//! right-hand-side evaluation per step, generalised wall particles) at about 5k, 20k and 80k
-//! fluid particles. The thread count is rayon's: run
+//! C2, δ-SPH with the hydrostatic correction of Fourtakas, artificial viscosity, symplectic
+//! integrator with one right-hand-side evaluation per step, generalised wall particles) at
+//! about 5k, 20k and 80k fluid particles. The thread count is rayon's: run
 //! `RAYON_NUM_THREADS=1 cargo bench -p ressac-examples` and `RAYON_NUM_THREADS=2 ...`.
 //! - `neighbour_sort`: the counting sort of particles by cell (the neighbour-list build);
 //! - `neighbour_traversal`: visiting every neighbour pair through the cell list;

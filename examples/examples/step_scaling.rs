@@ -4,8 +4,8 @@
 //! (speed-up, growth of the cost from 5k to 80k fluid particles) stay meaningful where
 //! back-to-back criterion runs drift by ±20 %.
 //!
-//! The scheme is the benchmarks' (Ressac's default set: Wendland C2, Tait, α = 0.1, δ-SPH of
-//! Molteni & Colagrossi, generalised walls, the symplectic integrator with one right-hand-side
+//! The scheme is the benchmarks' (Ressac's default set: Wendland C2, Tait, α = 0.1, δ-SPH with
+//! the hydrostatic correction of Fourtakas, generalised walls, the symplectic integrator with one right-hand-side
 //! evaluation per step).
 //!
 //! A second table compares, the same way, the interaction pass built from the scene file

@@ -14,8 +14,8 @@ use ressac_kernels::WendlandC2;
 const DAM_BREAK: &str = include_str!("../scenes/dam_break.toml");
 
 /// The dam break with `n` particles across the column (2n² fluid particles) and Ressac's
-/// default set (Wendland C2, Tait, α = 0.1, δ-SPH of Molteni & Colagrossi, generalised
-/// walls, symplectic integrator with one evaluation per step), advanced to t = 0.02 s so
+/// default set (Wendland C2, Tait, α = 0.1, δ-SPH with the hydrostatic correction of
+/// Fourtakas, generalised walls, symplectic integrator with one evaluation per step), advanced to t = 0.02 s so
 /// the column has begun to fall and the neighbourhoods are no longer a perfect lattice.
 pub fn dam_break(n: usize) -> (Scene, Simulation<DVec2>) {
     crate::link_plugins();
@@ -66,7 +66,10 @@ pub fn hard_coded_pass(
         },
         diffusion: DensityDiffusion {
             coefficient: 0.1 * spec.smoothing_length * spec.reference_sound_speed,
-            hydrostatic_gradient: DVec2::ZERO,
+            // Fourtakas et al. (2019): ρ0 g / c0², the hydrostatic density gradient.
+            hydrostatic_gradient: DVec2::from_slice(&spec.gravity)
+                * (spec.reference_density
+                    / (spec.reference_sound_speed * spec.reference_sound_speed)),
         },
         description: String::new(),
     }

@@ -92,7 +92,8 @@ impl RunSpec {
 
 /// The SPH plugin sets: the paper's scheme (the scene files' defaults) and Ressac's default
 /// (Wendland C2, symplectic with one evaluation per step, artificial viscosity α = 0.1, δ-SPH
-/// density diffusion of Molteni & Colagrossi, generalised wall particles with no-slip).
+/// density diffusion of Molteni & Colagrossi with the hydrostatic correction of Fourtakas et
+/// al. 2019, generalised wall particles with no-slip).
 pub fn sph_sets() -> Vec<(&'static str, Vec<String>)> {
     vec![
         ("paper", vec![]),
@@ -100,13 +101,16 @@ pub fn sph_sets() -> Vec<(&'static str, Vec<String>)> {
     ]
 }
 
-/// Ressac's default plugin set, as scene overrides (used by the validation and the
-/// stability suite).
+/// Ressac's default plugin set, as scene overrides (used by the validation, the stability
+/// suite and the benchmarks). The diffusion is Fourtakas': plain Molteni & Colagrossi smooths
+/// the hydrostatic density gradient, and still water at rest for 10 s (sloshing tank, 81
+/// across) lost 27 % of its floor pressure and 2 % of m g H; with the correction the floor
+/// pressure stays within 2.5 % and the energy within 5e-4.
 pub const RESSAC_SET: [&str; 6] = [
     "kernel.type=\"WendlandC2\"",
     "integrator.type=\"Symplectic\"",
     "viscosity.alpha=0.1",
-    "density_diffusion.type=\"MolteniColagrossi\"",
+    "density_diffusion.type=\"Fourtakas\"",
     "density_diffusion.delta=0.1",
     "wall.type=\"GeneralisedWall\"",
 ];
