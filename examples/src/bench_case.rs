@@ -15,8 +15,9 @@ const DAM_BREAK: &str = include_str!("../scenes/dam_break.toml");
 
 /// The dam break with `n` particles across the column (2n² fluid particles) and Ressac's
 /// default set (Wendland C2, Tait, α = 0.1, δ-SPH with the hydrostatic correction of
-/// Fourtakas, generalised walls, symplectic integrator with one evaluation per step), advanced to t = 0.02 s so
-/// the column has begun to fall and the neighbourhoods are no longer a perfect lattice.
+/// Fourtakas, generalised walls, symplectic integrator with one evaluation per step),
+/// advanced to t = 0.02 s so the column has begun to fall and the neighbourhoods are no
+/// longer a perfect lattice.
 pub fn dam_break(n: usize) -> (Scene, Simulation<DVec2>) {
     crate::link_plugins();
     let mut overrides = vec![format!("resolution.spacing={}", 0.146 / n as f64)];
