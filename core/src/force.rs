@@ -218,8 +218,13 @@ pub struct FusedPass<K: Kernel, Vis, Diff> {
     pub description: String,
 }
 
-/// What particle i contributes to each of its pairs, read once per particle.
-struct ParticleI<V: Vector> {
+/// What every pair of particle i shares, read once per particle: particle i's values and
+/// the pass constants.
+struct PairContext<V: Vector> {
+    /// h.
+    smoothing_length: f64,
+    /// η² = 0.01 h², the softening of 1/r² in μ_ij and the pair terms.
+    softening_squared: f64,
     index: usize,
     velocity: V,
     density: f64,
@@ -243,7 +248,7 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
     fn add_pair<V: Vector, const FLUID: bool>(
         &self,
         input: &PassInput<V>,
-        i: &ParticleI<V>,
+        i: &PairContext<V>,
         sums: &mut Sums<V>,
         j: usize,
         offset: V,
@@ -255,15 +260,15 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         if FLUID && j == i.index {
             return;
         }
-        let h = self.kernel.h;
+        let h = i.smoothing_length;
         sums.neighbours += 1;
         let r = r2.sqrt();
         let gradient = offset * self.kernel.gradient_factor(r);
         let relative_velocity = i.velocity - input.velocity[j];
         let rho_j = input.density[j];
         let m_j = input.mass[j];
-        // 1/(r² + η²), η² = 0.01 h², shared by μ_ij and the pair terms.
-        let inverse_softened = 1.0 / (r2 + 0.01 * h * h);
+        // 1/(r² + η²), shared by μ_ij and the pair terms.
+        let inverse_softened = 1.0 / (r2 + i.softening_squared);
         let mu = h * relative_velocity.dot(offset) * inverse_softened;
         sums.max_mu = sums.max_mu.max(mu.abs());
         // Continuity, eq. (14).
@@ -312,7 +317,10 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
     {
         let x_i = input.position[i];
         let rho_i = input.density[i];
-        let particle = ParticleI {
+        let h = self.kernel.h;
+        let particle = PairContext {
+            smoothing_length: h,
+            softening_squared: 0.01 * h * h,
             index: i,
             velocity: input.velocity[i],
             density: rho_i,

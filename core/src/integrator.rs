@@ -69,14 +69,10 @@ pub fn reorder_strided(
         return;
     }
     let whole = first == 0 && end == values.len();
-    if scratch.len() < end - first * stride {
-        scratch.resize(end - first * stride, 0.0);
-    }
-    if whole {
-        scratch.truncate(end);
-    }
     let block = &values[first * stride..end];
-    let buffer = &mut scratch[..block.len()];
+    // Exactly the block's length, so a whole array can be swapped with it.
+    scratch.resize(block.len(), 0.0);
+    let buffer = &mut scratch[..];
     match stride {
         1 => crate::particles::gather(buffer, block, order),
         2 => gather_blocks::<2>(buffer, block, order),
@@ -92,7 +88,7 @@ pub fn reorder_strided(
         std::mem::swap(values, scratch);
     } else {
         let block = &mut values[first * stride..end];
-        let buffer = &scratch[..block.len()];
+        let buffer = &scratch[..];
         if block.len() < 2 * crate::particles::SORT_CHUNK {
             block.copy_from_slice(buffer);
         } else {

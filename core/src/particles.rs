@@ -178,14 +178,14 @@ impl<V: Vector> Particles<V> {
                 gather_serial(id, &self.id, o);
                 gather_serial(body, &self.body, o);
             });
-        swap_with_tail(&mut self.position, &mut s.position, m);
-        swap_with_tail(&mut self.velocity, &mut s.velocity, m);
-        swap_with_tail(&mut self.acceleration, &mut s.acceleration, m);
-        swap_with_tail(&mut self.density, &mut s.density, m);
-        swap_with_tail(&mut self.density_rate, &mut s.density_rate, m);
-        swap_with_tail(&mut self.mass, &mut s.mass, m);
-        swap_with_tail(&mut self.id, &mut s.id, m);
-        swap_with_tail(&mut self.body, &mut s.body, m);
+        swap_outside(&mut self.position, &mut s.position, 0..m);
+        swap_outside(&mut self.velocity, &mut s.velocity, 0..m);
+        swap_outside(&mut self.acceleration, &mut s.acceleration, 0..m);
+        swap_outside(&mut self.density, &mut s.density, 0..m);
+        swap_outside(&mut self.density_rate, &mut s.density_rate, 0..m);
+        swap_outside(&mut self.mass, &mut s.mass, 0..m);
+        swap_outside(&mut self.id, &mut s.id, 0..m);
+        swap_outside(&mut self.body, &mut s.body, 0..m);
     }
 }
 
@@ -197,10 +197,11 @@ fn fit_spare<T: Copy>(spare: &mut Vec<T>, data: &[T]) {
     }
 }
 
-/// Copies the unpermuted tail `data[m..]` into the spare, whose head holds the permuted
-/// values, and swaps the two.
-fn swap_with_tail<T: Copy>(data: &mut Vec<T>, spare: &mut Vec<T>, m: usize) {
-    spare[m..].copy_from_slice(&data[m..]);
+/// Copies the unpermuted values outside `range` into the spare, whose `range` holds the
+/// permuted ones, and swaps the two.
+fn swap_outside<T: Copy>(data: &mut Vec<T>, spare: &mut Vec<T>, range: std::ops::Range<usize>) {
+    spare[..range.start].copy_from_slice(&data[..range.start]);
+    spare[range.end..].copy_from_slice(&data[range.end..]);
     std::mem::swap(data, spare);
 }
 
@@ -261,9 +262,7 @@ fn permute_vec<T: Copy + Send + Sync>(
     fit_spare(spare, data);
     gather(&mut spare[range.clone()], &data[range.clone()], order);
     if 2 * range.len() >= n {
-        spare[..range.start].copy_from_slice(&data[..range.start]);
-        spare[range.end..].copy_from_slice(&data[range.end..]);
-        std::mem::swap(data, spare);
+        swap_outside(data, spare, range);
     } else {
         data[range.clone()].copy_from_slice(&spare[range]);
     }

@@ -24,10 +24,6 @@ use std::time::Instant;
 /// Steps timed per configuration and round.
 const STEPS_PER_ROUND: usize = 5;
 
-fn simulation(n: usize) -> Simulation<DVec2> {
-    bench_case::dam_break(n).1
-}
-
 /// Interleaved timing of the run-time selected pass against the hard-coded one, on 2 threads.
 fn plugin_selection(rounds: usize, sizes: &[usize]) {
     use ressac_core::force::ForceModel;
@@ -117,7 +113,7 @@ fn main() {
     // number of threads), so each keeps its own stage timings.
     let mut sims: Vec<Vec<Simulation<DVec2>>> = sizes
         .iter()
-        .map(|&n| pools.iter().map(|_| simulation(n)).collect())
+        .map(|&n| pools.iter().map(|_| bench_case::dam_break(n).1).collect())
         .collect();
     for per_pool in sims.iter_mut() {
         for sim in per_pool.iter_mut() {

@@ -66,7 +66,12 @@ impl Integrator for Symplectic {
         if fresh {
             system.evaluate(t)?;
         }
-        if fresh || !self.primed {
+        let resized = {
+            let s = system.state();
+            self.previous_acceleration.len() != s.acceleration.len()
+                || self.previous_density_rate.len() != s.density_rate.len()
+        };
+        if fresh || !self.primed || resized {
             let s = system.state();
             copy_into(&mut self.previous_acceleration, s.acceleration);
             copy_into(&mut self.previous_density_rate, s.density_rate);
@@ -132,19 +137,15 @@ fn fit(buffer: &mut Vec<f64>, len: usize) {
 }
 
 /// The first half of the step for positions and velocities, in one pass over the particles:
-/// `v₀ = v`, `x += dt/2 v`, `v += dt/2 (3/2 a − 1/2 a_prev)`, `a_prev = a`. A `previous` of
-/// another length (the first step) counts as `a`.
+/// `v₀ = v`, `x += dt/2 v`, `v += dt/2 (3/2 a − 1/2 a_prev)`, `a_prev = a`.
 fn drift_and_predict(
     x: &mut [f64],
     v: &mut [f64],
     a: &[f64],
     start_v: &mut [f64],
-    previous: &mut Vec<f64>,
+    previous: &mut [f64],
     half: f64,
 ) {
-    if previous.len() != a.len() {
-        copy_into(previous, a);
-    }
     let serial = |x: &mut [f64], v: &mut [f64], a: &[f64], v0: &mut [f64], ap: &mut [f64]| {
         for ((((x, v), a), v0), ap) in x.iter_mut().zip(v).zip(a).zip(v0).zip(ap) {
             *v0 = *v;
@@ -167,10 +168,7 @@ fn drift_and_predict(
 
 /// The first half of the step for densities: `ρ₀ = ρ`, `ρ += dt/2 (3/2 D − 1/2 D_prev)`,
 /// `D_prev = D`.
-fn predict(rho: &mut [f64], d: &[f64], start: &mut [f64], previous: &mut Vec<f64>, half: f64) {
-    if previous.len() != d.len() {
-        copy_into(previous, d);
-    }
+fn predict(rho: &mut [f64], d: &[f64], start: &mut [f64], previous: &mut [f64], half: f64) {
     let serial = |rho: &mut [f64], d: &[f64], r0: &mut [f64], dp: &mut [f64]| {
         for (((rho, d), r0), dp) in rho.iter_mut().zip(d).zip(r0).zip(dp) {
             *r0 = *rho;
