@@ -22,8 +22,11 @@ use crate::vector::Vector;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-/// Smallest number of particles a rayon task handles.
-pub const MIN_CHUNK: usize = 512;
+/// Smallest number of particles a rayon task handles: about 60 µs of pair sums, so a task's
+/// overhead (about a microsecond) stays small, while the tasks left when one thread runs out
+/// of work are short enough to balance the two threads on a 5k-particle pass (the mean pass
+/// time fell by 4 % at 5k and 20k fluid particles against 512).
+pub const MIN_CHUNK: usize = 128;
 /// Largest number of particles a rayon task handles. Rayon's adaptive splitting alone leaves
 /// about a quarter of the particles per task on 2 threads; on a shared machine, a thread
 /// descheduled in the middle of such a task holds the whole pass back, while smaller tasks

@@ -28,6 +28,7 @@ pub mod motion;
 pub mod neighbours;
 pub mod output;
 pub mod pair_terms;
+pub mod parallel;
 pub mod particles;
 pub mod run;
 pub mod scene;

@@ -4,6 +4,7 @@
 use crate::error::{Error, RunError};
 use crate::gauges::{free_surface_points, Gauge, GaugeView};
 use crate::output::{write_vtp, RunFolder};
+use crate::parallel::with_busy_workers;
 use crate::scene::Scene;
 use crate::simulation::Simulation;
 use crate::vector::Vector;
@@ -44,16 +45,21 @@ pub fn run_scene(
         .num_threads(threads)
         .build()
         .map_err(|e| Error::io(out, e))?;
+    let busy = scene.run.busy_workers;
     pool.install(|| {
         let build_start = Instant::now();
         if scene.dimension == 2 {
             let sim = scene.build_2d()?;
             let gauges = scene.gauges.iter().map(|g| g.build_2d()).collect();
-            drive(scene, sim, gauges, out, progress, threads, build_start)
+            with_busy_workers(busy, || {
+                drive(scene, sim, gauges, out, progress, threads, build_start)
+            })
         } else {
             let sim = scene.build_3d()?;
             let gauges = scene.gauges.iter().map(|g| g.build_3d()).collect();
-            drive(scene, sim, gauges, out, progress, threads, build_start)
+            with_busy_workers(busy, || {
+                drive(scene, sim, gauges, out, progress, threads, build_start)
+            })
         }
     })
 }

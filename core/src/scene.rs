@@ -169,6 +169,11 @@ pub struct RunControl {
     /// Worker threads (default: all cores).
     #[serde(default)]
     pub threads: Option<usize>,
+    /// Whether idle worker threads poll for work instead of sleeping between the parallel
+    /// regions of a step (default true; see [`crate::parallel`]). Turn it off on a machine
+    /// shared with other jobs.
+    #[serde(default = "default_busy_workers")]
+    pub busy_workers: bool,
     /// A fixed time step, s, instead of the adaptive one.
     #[serde(default)]
     pub fixed_time_step: Option<f64>,
@@ -184,6 +189,9 @@ fn default_gauge_interval() -> f64 {
 }
 fn default_density_band() -> f64 {
     0.3
+}
+fn default_busy_workers() -> bool {
+    true
 }
 
 /// Output files.

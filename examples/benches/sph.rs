@@ -16,6 +16,7 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use ressac_core::force::{FusedPass, PassOutput};
 use ressac_core::neighbours::{kd_tree_pairs, ParticleSet};
+use ressac_core::parallel::with_busy_workers;
 use ressac_core::simulation::Simulation;
 use ressac_core::DVec2;
 use ressac_examples::bench_case;
@@ -128,8 +129,10 @@ fn benches(c: &mut Criterion) {
                 });
 
                 group.throughput(Throughput::Elements(particles));
+                // The step runs as `ressac run` runs it: on a pool worker, with the other
+                // workers polling for work between the step's parallel regions.
                 group.bench_function(BenchmarkId::new("time_step", &tag), |b| {
-                    b.iter(|| sim.advance(f64::INFINITY).unwrap())
+                    with_busy_workers(true, || b.iter(|| sim.advance(f64::INFINITY).unwrap()))
                 });
                 group.finish();
             }

@@ -16,6 +16,7 @@
 //! (defaults: 20 rounds, n = 50,100,200 particles across the column, 2n² fluid particles).
 
 use ressac_core::force::{FusedPass, PassOutput};
+use ressac_core::parallel::with_busy_workers;
 use ressac_core::simulation::Simulation;
 use ressac_core::DVec2;
 use ressac_examples::bench_case;
@@ -84,6 +85,31 @@ fn plugin_selection(rounds: usize, sizes: &[usize]) {
     }
 }
 
+/// The ceiling of the machine's 2-thread speed-up: perfectly parallel floating-point work
+/// (eight independent multiply-add chains per item, nothing read from memory), about 8 ms on
+/// one thread. On a virtual machine it shows what the host gives a second vCPU in the same
+/// rounds as the steps (the host may place the two vCPUs on one physical core's two
+/// hyper-threads, or run other guests' work beside them).
+fn reference_workload() -> f64 {
+    use rayon::prelude::*;
+    (0..200_000u32)
+        .into_par_iter()
+        .with_min_len(1024)
+        .map(|i| {
+            let mut chains = [0.0f64; 8];
+            for (k, c) in chains.iter_mut().enumerate() {
+                *c = f64::from(i) + k as f64;
+            }
+            for _ in 0..20 {
+                for c in chains.iter_mut() {
+                    *c = *c * 0.999 + 1e-3;
+                }
+            }
+            chains.iter().sum::<f64>()
+        })
+        .sum()
+}
+
 fn median(values: &mut [f64]) -> f64 {
     quantile(values, 0.5)
 }
@@ -109,32 +135,59 @@ fn main() {
                 .expect("thread pool")
         })
         .collect();
-    // One simulation per size and pool (identical states: the step is deterministic on any
-    // number of threads), so each keeps its own stage timings.
+    // (pool, idle workers poll for work instead of sleeping: `run.busy_workers`).
+    let configurations = [(0, false), (1, false), (1, true)];
+    let label = |c: usize| {
+        let (pool, busy) = configurations[c];
+        let threads = pools[pool].current_num_threads();
+        match (threads, busy) {
+            (1, _) => "1".to_string(),
+            (t, true) => format!("{t}, busy workers"),
+            (t, false) => format!("{t}, sleeping workers"),
+        }
+    };
+    // One simulation per size and configuration (identical states: the step is
+    // deterministic on any number of threads), so each keeps its own stage timings.
     let mut sims: Vec<Vec<Simulation<DVec2>>> = sizes
         .iter()
-        .map(|&n| pools.iter().map(|_| bench_case::dam_break(n).1).collect())
+        .map(|&n| {
+            configurations
+                .iter()
+                .map(|_| bench_case::dam_break(n).1)
+                .collect()
+        })
         .collect();
-    for per_pool in sims.iter_mut() {
-        for sim in per_pool.iter_mut() {
+    for per_configuration in sims.iter_mut() {
+        for sim in per_configuration.iter_mut() {
             sim.stage_times = Default::default();
         }
     }
-    // times[size][pool]: seconds per step.
-    let mut times = vec![vec![Vec::new(); pools.len()]; sizes.len()];
+    // times[size][configuration]: seconds per step.
+    let mut times = vec![vec![Vec::new(); configurations.len()]; sizes.len()];
+    // reference[pool]: seconds per run of the machine's reference workload.
+    let mut reference = vec![Vec::new(); pools.len()];
     for _ in 0..rounds {
-        for (per_pool_sims, per_pool) in sims.iter_mut().zip(times.iter_mut()) {
-            for ((pool, samples), sim) in pools
+        for (pool, samples) in pools.iter().zip(reference.iter_mut()) {
+            pool.install(|| {
+                let start = Instant::now();
+                std::hint::black_box(reference_workload());
+                samples.push(start.elapsed().as_secs_f64());
+            });
+        }
+        for (per_configuration_sims, per_configuration) in sims.iter_mut().zip(times.iter_mut()) {
+            for ((&(pool, busy), samples), sim) in configurations
                 .iter()
-                .zip(per_pool.iter_mut())
-                .zip(per_pool_sims.iter_mut())
+                .zip(per_configuration.iter_mut())
+                .zip(per_configuration_sims.iter_mut())
             {
-                pool.install(|| {
-                    for _ in 0..STEPS_PER_ROUND {
-                        let start = Instant::now();
-                        sim.advance(f64::INFINITY).expect("dam break runs");
-                        samples.push(start.elapsed().as_secs_f64());
-                    }
+                pools[pool].install(|| {
+                    with_busy_workers(busy, || {
+                        for _ in 0..STEPS_PER_ROUND {
+                            let start = Instant::now();
+                            sim.advance(f64::INFINITY).expect("dam break runs");
+                            samples.push(start.elapsed().as_secs_f64());
+                        }
+                    })
                 });
             }
         }
@@ -144,27 +197,29 @@ fn main() {
     );
     println!("| particles (fluid) | threads | ms/step: median (min) [lower quartile] | particle-steps/s: median (min) [lower quartile] | fluid particle-steps/s (median) | cost/particle-step vs smallest: median [lower quartile] | speed-up: median [lower quartile] |");
     println!("|---|---|---|---|---|---|---|");
-    let mut base_cost = vec![0.0; pools.len()];
-    let mut base_quartile_cost = vec![0.0; pools.len()];
-    for (k, (per_pool_sims, per_pool)) in sims.iter().zip(times.iter_mut()).enumerate() {
-        let sim = &per_pool_sims[0];
+    let mut base_cost = vec![0.0; configurations.len()];
+    let mut base_quartile_cost = vec![0.0; configurations.len()];
+    for (k, (per_configuration_sims, per_configuration)) in
+        sims.iter().zip(times.iter_mut()).enumerate()
+    {
+        let sim = &per_configuration_sims[0];
         let particles = sim.system.particles.len() as f64;
         let fluid = sim.system.particles.fluid_count as f64;
-        let one_thread = median(&mut per_pool[0].clone());
-        let one_thread_quartile = quantile(&mut per_pool[0].clone(), 0.25);
-        for (p, samples) in per_pool.iter_mut().enumerate() {
+        let one_thread = median(&mut per_configuration[0].clone());
+        let one_thread_quartile = quantile(&mut per_configuration[0].clone(), 0.25);
+        for (c, samples) in per_configuration.iter_mut().enumerate() {
             let min = samples.iter().copied().fold(f64::INFINITY, f64::min);
             let med = median(samples);
             let quartile = quantile(samples, 0.25);
             let cost = med / particles;
             let quartile_cost = quartile / particles;
             if k == 0 {
-                base_cost[p] = cost;
-                base_quartile_cost[p] = quartile_cost;
+                base_cost[c] = cost;
+                base_quartile_cost[c] = quartile_cost;
             }
             println!(
                 "| {particles} ({fluid}) | {} | {:.3} ({:.3}) [{:.3}] | {:.3e} ({:.3e}) [{:.3e}] | {:.3e} | {:+.1} % [{:+.1} %] | {} |",
-                pools[p].current_num_threads(),
+                label(c),
                 med * 1e3,
                 min * 1e3,
                 quartile * 1e3,
@@ -172,9 +227,9 @@ fn main() {
                 particles / min,
                 particles / quartile,
                 fluid / med,
-                100.0 * (cost / base_cost[p] - 1.0),
-                100.0 * (quartile_cost / base_quartile_cost[p] - 1.0),
-                if p == 0 {
+                100.0 * (cost / base_cost[c] - 1.0),
+                100.0 * (quartile_cost / base_quartile_cost[c] - 1.0),
+                if c == 0 {
                     "–".to_string()
                 } else {
                     format!("{:.2} [{:.2}]", one_thread / med, one_thread_quartile / quartile)
@@ -182,19 +237,27 @@ fn main() {
             );
         }
     }
+    let (one, two) = (reference[0].clone(), reference[1].clone());
+    println!(
+        "Machine reference (independent multiply-add chains, no memory traffic, one parallel region): 1 thread {:.3} ms, 2 threads {:.3} ms (medians); speed-up {:.2} [lower quartiles {:.2}]",
+        median(&mut one.clone()) * 1e3,
+        median(&mut two.clone()) * 1e3,
+        median(&mut one.clone()) / median(&mut two.clone()),
+        quantile(&mut one.clone(), 0.25) / quantile(&mut two.clone(), 0.25)
+    );
     println!();
     println!(
         "Stage times per step, ms (sort; interaction pass; EOS and walls; integrator; watchdogs):"
     );
-    for per_pool_sims in &sims {
-        for (sim, pool) in per_pool_sims.iter().zip(&pools) {
+    for per_configuration_sims in &sims {
+        for (c, sim) in per_configuration_sims.iter().enumerate() {
             let steps = (rounds * STEPS_PER_ROUND) as f64;
             let t = &sim.stage_times;
             let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3 / steps;
             println!(
-                "{} particles, {} threads: {:.3}; {:.3}; {:.3}; {:.3}; {:.3}",
+                "{} particles, {} thread(s): {:.3}; {:.3}; {:.3}; {:.3}; {:.3}",
                 sim.system.particles.len(),
-                pool.current_num_threads(),
+                label(c),
                 ms(t.neighbour_search),
                 ms(t.interaction),
                 ms(t.boundaries),

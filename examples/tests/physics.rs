@@ -155,7 +155,7 @@ fn dam_break_front_at_a_over_20_meets_the_error_bound() {
 }
 
 #[test]
-fn one_and_two_threads_give_bitwise_identical_particles() {
+fn one_and_two_threads_give_bitwise_identical_particles_with_sleeping_or_busy_workers() {
     let scene = load_scene(
         &scenes().join("dam_break.toml"),
         &[
@@ -164,16 +164,18 @@ fn one_and_two_threads_give_bitwise_identical_particles() {
         ],
     )
     .unwrap();
-    let state = |threads: usize| {
+    let state = |threads: usize, busy: bool| {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
             .unwrap();
         pool.install(|| {
             let mut sim = scene.build_2d().unwrap();
-            while sim.time < 0.05 {
-                sim.advance(0.05).unwrap();
-            }
+            ressac_core::parallel::with_busy_workers(busy, || {
+                while sim.time < 0.05 {
+                    sim.advance(0.05).unwrap();
+                }
+            });
             let p = &sim.system.particles;
             let mut rows: Vec<(u32, [u64; 5])> = (0..p.len())
                 .map(|i| {
@@ -193,11 +195,17 @@ fn one_and_two_threads_give_bitwise_identical_particles() {
             (sim.step, rows)
         })
     };
-    let (steps_1, one) = state(1);
-    let (steps_2, two) = state(2);
+    let (steps_1, one) = state(1, false);
+    let (steps_2, two) = state(2, false);
+    let (steps_busy, busy) = state(2, true);
     assert!(steps_1 > 100);
     assert_eq!(steps_1, steps_2);
+    assert_eq!(steps_1, steps_busy);
     assert!(one == two, "particle states differ between 1 and 2 threads");
+    assert!(
+        one == busy,
+        "particle states differ between 1 thread and 2 with busy workers"
+    );
 }
 
 #[test]
