@@ -91,15 +91,18 @@ impl CellGrid {
     }
 
     /// Linear cell index of a point, or `None` when it lies outside the grid.
-    #[inline]
+    #[inline(always)]
     pub fn cell_of<V: Vector>(&self, p: V) -> Option<usize> {
         let c = self.coords(p);
         let mut index = 0usize;
-        for axis in (0..self.dim).rev() {
-            if c[axis] < 0 || c[axis] >= self.dims[axis] as i64 {
+        // V::DIM, a constant, unrolls the loop; a negative coordinate wraps to a huge
+        // unsigned one, so one comparison per axis checks both ends.
+        for axis in (0..V::DIM).rev() {
+            let coordinate = c[axis] as u64;
+            if coordinate >= self.dims[axis] as u64 {
                 return None;
             }
-            index = index * self.dims[axis] + c[axis] as usize;
+            index = index * self.dims[axis] + coordinate as usize;
         }
         Some(index)
     }

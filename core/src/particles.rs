@@ -229,9 +229,10 @@ struct SortScratch<V: Vector> {
     viscous_velocity: Vec<V>,
 }
 
-/// Smallest number of values per rayon task in the gathers of the sort. Below two chunks the
-/// gather runs serially: a task costs a few microseconds, as much as gathering 8k values.
-pub const SORT_CHUNK: usize = 8192;
+/// Smallest number of values per rayon task in the sort (cell indices, gathers). Below two
+/// chunks the work runs serially. A task costs about a microsecond when the workers poll for
+/// work ([`crate::parallel`]), against 50-80 µs to wake a sleeping one on a virtual machine.
+pub const SORT_CHUNK: usize = 2048;
 
 /// `target[k] = source[order[k]]`, in parallel chunks for long arrays.
 pub fn gather<T: Copy + Send + Sync>(target: &mut [T], source: &[T], order: &[u32]) {

@@ -14,6 +14,11 @@ use crate::particles::Particles;
 use crate::vector::Vector;
 use crate::wall::{WallForces, WallModel, WallPrepare};
 use rayon::prelude::*;
+
+/// Particles per rayon task in the per-particle updates of an evaluation (equation of state,
+/// p/ρ², the watchdogs' scan): a few microseconds of work, against about a microsecond per
+/// task when the workers poll for work ([`crate::parallel`]).
+const ELEMENTWISE_CHUNK: usize = 1024;
 use serde::{Deserialize, Serialize};
 use std::time::{Duration, Instant};
 
@@ -322,9 +327,9 @@ impl<V: Vector> OdeSystem for SphSystem<V> {
             let p = &mut self.particles;
             let eos = &*self.eos;
             p.density
-                .par_chunks(4096)
-                .zip(p.pressure.par_chunks_mut(4096))
-                .zip(p.sound_speed.par_chunks_mut(4096))
+                .par_chunks(ELEMENTWISE_CHUNK)
+                .zip(p.pressure.par_chunks_mut(ELEMENTWISE_CHUNK))
+                .zip(p.sound_speed.par_chunks_mut(ELEMENTWISE_CHUNK))
                 .for_each(|((rho, pressure), c)| eos.evaluate(rho, pressure, c));
         }
         let force = &*self.force;
@@ -353,9 +358,9 @@ impl<V: Vector> OdeSystem for SphSystem<V> {
         {
             let p = &mut self.particles;
             p.pressure_term
-                .par_chunks_mut(4096)
-                .zip(p.pressure.par_chunks(4096))
-                .zip(p.density.par_chunks(4096))
+                .par_chunks_mut(ELEMENTWISE_CHUNK)
+                .zip(p.pressure.par_chunks(ELEMENTWISE_CHUNK))
+                .zip(p.density.par_chunks(ELEMENTWISE_CHUNK))
                 .for_each(|((term, pressure), rho)| {
                     for ((t, &p), &r) in term.iter_mut().zip(pressure).zip(rho) {
                         *t = p / (r * r);
@@ -682,12 +687,15 @@ impl<V: Vector> Simulation<V> {
         // support of neighbours): a splash or a thinning jet with a truncated support
         // legitimately loses continuity density without harming the flow.
         let bulk = (3 * self.full_neighbours / 4).max(1);
-        let bad = (0..nf).into_par_iter().with_min_len(4096).find_first(|&i| {
-            !(p.position[i].is_finite_vector()
-                && p.velocity[i].is_finite_vector()
-                && (p.density[i] >= lo || p.neighbours[i] < bulk)
-                && p.density[i] <= hi)
-        });
+        let bad = (0..nf)
+            .into_par_iter()
+            .with_min_len(ELEMENTWISE_CHUNK)
+            .find_first(|&i| {
+                !(p.position[i].is_finite_vector()
+                    && p.velocity[i].is_finite_vector()
+                    && (p.density[i] >= lo || p.neighbours[i] < bulk)
+                    && p.density[i] <= hi)
+            });
         if let Some(i) = bad {
             let (quantity, reason) = if !p.position[i].is_finite_vector()
                 || !p.velocity[i].is_finite_vector()

@@ -208,11 +208,12 @@ fn kick_and_drift(x: &mut [f64], v: &mut [f64], start_v: &[f64], a: &[f64], dt: 
     }
 }
 
-/// From this many values on, the elementwise updates run in parallel chunks (below it
-/// rayon's overhead costs more than the update). Each element's arithmetic is the same either
-/// way, so results do not depend on the thread count.
-const PARALLEL_UPDATE: usize = 16_384;
-const UPDATE_CHUNK: usize = 8_192;
+/// From this many values on, the elementwise updates run in parallel chunks (below it a
+/// task's overhead, about a microsecond with polling workers, costs more than the update).
+/// Each element's arithmetic is the same either way, so results do not depend on the thread
+/// count.
+const PARALLEL_UPDATE: usize = 4_096;
+const UPDATE_CHUNK: usize = 2_048;
 
 /// `y += dt · rate`, elementwise.
 #[inline]
