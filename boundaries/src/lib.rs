@@ -521,5 +521,6 @@ mod tests {
         }
         .try_into();
         assert!(missing.unwrap_err().contains("/nonexistent.csv"));
+        std::fs::remove_file(&path).unwrap();
     }
 }

@@ -1,16 +1,20 @@
 //! Cost per particle-step against size and thread count, measured *interleaved*: every
-//! round times a few steps of each dam-break size on a 1-thread and on a 2-thread rayon
-//! pool, so a slow phase of a shared machine hits every configuration alike and the ratios
-//! (speed-up, growth of the cost from 5k to 80k fluid particles) stay meaningful where
-//! back-to-back criterion runs drift by ±20 %.
+//! round times a few steps of each dam-break size on a 1-thread pool and on a 2-thread pool,
+//! with idle workers sleeping (rayon's default) and polling for work (`run.busy_workers`,
+//! the default of `ressac run`), so a slow phase of a shared machine hits every
+//! configuration alike and the ratios (speed-up, growth of the cost from 5k to 80k fluid
+//! particles) stay meaningful where back-to-back criterion runs drift by ±20 %. A perfectly
+//! parallel reference workload, timed in the same rounds, gives the machine's own 2-thread
+//! speed-up at the time.
 //!
 //! The scheme is the benchmarks' (Ressac's default set: Wendland C2, Tait, α = 0.1, δ-SPH with
-//! the hydrostatic correction of Fourtakas, generalised walls, the symplectic integrator with one right-hand-side
-//! evaluation per step).
+//! the hydrostatic correction of Fourtakas, generalised walls, the symplectic integrator with
+//! one right-hand-side evaluation per step).
 //!
-//! A second table compares, the same way, the interaction pass built from the scene file
+//! Two more tables compare, the same way, the interaction pass built from the scene file
 //! (run-time plugin selection, `Box<dyn ForceModel>`) with the same plugins chosen in Rust
-//! code (`FusedPass<WendlandC2, ArtificialViscosity, DensityDiffusion>`).
+//! code (`FusedPass<WendlandC2, ArtificialViscosity, DensityDiffusion>`), and the step with
+//! the full set against the step without density diffusion and without viscosity.
 //!
 //! `cargo run --release -p ressac-examples --example step_scaling -- [ROUNDS] [n,n,...]`
 //! (defaults: 20 rounds, n = 50,100,200 particles across the column, 2n² fluid particles).
@@ -108,6 +112,60 @@ fn reference_workload() -> f64 {
             chains.iter().sum::<f64>()
         })
         .sum()
+}
+
+/// "Leave out what a scene does not need", timed: the step of the 20k dam break with Ressac's
+/// full set, without density diffusion and without viscosity, interleaved on 2 threads with
+/// busy workers. The term left out is a zero-sized type in the monomorphised pass, so it
+/// costs no arithmetic and no per-particle array.
+fn leave_out(rounds: usize) {
+    // The full set twice: the difference between the two is the resolution of the comparison.
+    let variants: [(&str, &[&str]); 4] = [
+        ("full set", &[]),
+        ("full set, a second copy", &[]),
+        (
+            "no density diffusion",
+            &["density_diffusion={ type = \"None\" }"],
+        ),
+        ("no viscosity", &["viscosity={ type = \"None\" }"]),
+    ];
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .expect("thread pool");
+    let mut sims: Vec<Simulation<DVec2>> = variants
+        .iter()
+        .map(|(_, extra)| bench_case::dam_break_with(100, extra).1)
+        .collect();
+    let mut times = vec![Vec::new(); variants.len()];
+    for _ in 0..rounds {
+        for (sim, samples) in sims.iter_mut().zip(times.iter_mut()) {
+            pool.install(|| {
+                with_busy_workers(true, || {
+                    for _ in 0..STEPS_PER_ROUND {
+                        let start = Instant::now();
+                        sim.advance(f64::INFINITY).expect("dam break runs");
+                        samples.push(start.elapsed().as_secs_f64());
+                    }
+                })
+            });
+        }
+    }
+    println!();
+    println!("Leaving a term out (dam break, 20k fluid particles, 2 threads, busy workers; median (lower quartile) ms/step):");
+    println!("| scene | ms/step | against the full set | pass description |");
+    println!("|---|---|---|---|");
+    let full = median(&mut times[0].clone());
+    for ((name, _), (sim, samples)) in variants.iter().zip(sims.iter().zip(times.iter_mut())) {
+        let med = median(samples);
+        println!(
+            "| {name} | {:.3} ({:.3}) | {:+.1} % | {} |",
+            med * 1e3,
+            quantile(samples, 0.25) * 1e3,
+            100.0 * (med / full - 1.0),
+            sim.system.force.describe()
+        );
+    }
 }
 
 fn median(values: &mut [f64]) -> f64 {
@@ -267,4 +325,5 @@ fn main() {
         }
     }
     plugin_selection(rounds, &sizes);
+    leave_out(rounds);
 }

@@ -19,9 +19,16 @@ const DAM_BREAK: &str = include_str!("../scenes/dam_break.toml");
 /// advanced to t = 0.02 s so the column has begun to fall and the neighbourhoods are no
 /// longer a perfect lattice.
 pub fn dam_break(n: usize) -> (Scene, Simulation<DVec2>) {
+    dam_break_with(n, &[])
+}
+
+/// [`dam_break`] with further scene overrides after Ressac's set (for example
+/// `viscosity={ type = "None" }` to leave a term out).
+pub fn dam_break_with(n: usize, extra: &[&str]) -> (Scene, Simulation<DVec2>) {
     crate::link_plugins();
     let mut overrides = vec![format!("resolution.spacing={}", 0.146 / n as f64)];
     overrides.extend(RESSAC_SET.iter().map(|s| s.to_string()));
+    overrides.extend(extra.iter().map(|s| s.to_string()));
     let scene = Scene::from_toml(DAM_BREAK, &overrides).expect("the dam-break scene parses");
     let mut sim = scene.build_2d().expect("the dam-break scene builds");
     while sim.time < 0.02 {

@@ -22,10 +22,35 @@ pub fn scene(file: &str, extra: &str) -> VofScene {
         .expect("scene deserialises")
 }
 
-/// A scratch directory under the target dir, emptied first.
-pub fn scratch(name: &str) -> std::path::PathBuf {
+/// A scratch directory in the system's temporary folder, emptied first and removed when
+/// dropped unless the test is failing (a failed test leaves it for inspection).
+pub struct Scratch(std::path::PathBuf);
+
+impl std::ops::Deref for Scratch {
+    type Target = std::path::Path;
+    fn deref(&self) -> &std::path::Path {
+        &self.0
+    }
+}
+
+impl AsRef<std::path::Path> for Scratch {
+    fn as_ref(&self) -> &std::path::Path {
+        &self.0
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        if !std::thread::panicking() {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+}
+
+/// A fresh scratch directory for one test.
+pub fn scratch(name: &str) -> Scratch {
     let d = std::env::temp_dir().join(format!("ressac-vof-test-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).expect("scratch dir");
-    d
+    Scratch(d)
 }
