@@ -45,22 +45,19 @@ pub fn run_scene(
         .num_threads(threads)
         .build()
         .map_err(|e| Error::io(out, e))?;
-    let busy = scene.run.busy_workers;
     pool.install(|| {
-        let build_start = Instant::now();
-        if scene.dimension == 2 {
-            let sim = scene.build_2d()?;
-            let gauges = scene.gauges.iter().map(|g| g.build_2d()).collect();
-            with_busy_workers(busy, || {
+        with_busy_workers(scene.run.busy_workers, || {
+            let build_start = Instant::now();
+            if scene.dimension == 2 {
+                let sim = scene.build_2d()?;
+                let gauges = scene.gauges.iter().map(|g| g.build_2d()).collect();
                 drive(scene, sim, gauges, out, progress, threads, build_start)
-            })
-        } else {
-            let sim = scene.build_3d()?;
-            let gauges = scene.gauges.iter().map(|g| g.build_3d()).collect();
-            with_busy_workers(busy, || {
+            } else {
+                let sim = scene.build_3d()?;
+                let gauges = scene.gauges.iter().map(|g| g.build_3d()).collect();
                 drive(scene, sim, gauges, out, progress, threads, build_start)
-            })
-        }
+            }
+        })
     })
 }
 

@@ -14,13 +14,13 @@ use crate::particles::Particles;
 use crate::vector::Vector;
 use crate::wall::{WallForces, WallModel, WallPrepare};
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::time::{Duration, Instant};
 
 /// Particles per rayon task in the per-particle updates of an evaluation (equation of state,
 /// p/ρ², the watchdogs' scan): a few microseconds of work, against about a microsecond per
 /// task when the workers poll for work ([`crate::parallel`]).
 const ELEMENTWISE_CHUNK: usize = 1024;
-use serde::{Deserialize, Serialize};
-use std::time::{Duration, Instant};
 
 /// Steps between two watchdog passes.
 pub const WATCHDOG_INTERVAL: u64 = 4;
