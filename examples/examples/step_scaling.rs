@@ -14,7 +14,8 @@
 //! Two more tables compare, the same way, the interaction pass built from the scene file
 //! (run-time plugin selection, `Box<dyn ForceModel>`) with the same plugins chosen in Rust
 //! code (`FusedPass<WendlandC2, ArtificialViscosity, DensityDiffusion>`), and the step with
-//! the full set against the step without density diffusion and without viscosity.
+//! the full set against the step without density diffusion, without viscosity and without
+//! moving walls.
 //!
 //! `cargo run --release -p ressac-examples --example step_scaling -- [ROUNDS] [n,n,...]`
 //! (defaults: 20 rounds, n = 50,100,200 particles across the column, 2n² fluid particles).
@@ -115,54 +116,93 @@ fn reference_workload() -> f64 {
 }
 
 /// "Leave out what a scene does not need", timed: the step of the 20k dam break with Ressac's
-/// full set, without density diffusion and without viscosity, interleaved on 2 threads with
-/// busy workers. The term left out is a zero-sized type in the monomorphised pass, so it
-/// costs no arithmetic and no per-particle array.
+/// full set, without density diffusion and without viscosity, and the sloshing tank at
+/// 163×49 with moving wall particles against fixed walls in the tank frame, interleaved on 2
+/// threads with busy workers. A term left out is a zero-sized type in the monomorphised
+/// pass (no arithmetic, no per-particle array); fixed walls skip the walls' re-sort and have
+/// no anchor array.
 fn leave_out(rounds: usize) {
     // The full set twice: the difference between the two is the resolution of the comparison.
-    let variants: [(&str, &[&str]); 4] = [
-        ("full set", &[]),
-        ("full set, a second copy", &[]),
+    let terms: Vec<(&str, Simulation<DVec2>)> = vec![
         (
-            "no density diffusion",
-            &["density_diffusion={ type = \"None\" }"],
+            "dam break, full set",
+            bench_case::dam_break_with(100, &[]).1,
         ),
-        ("no viscosity", &["viscosity={ type = \"None\" }"]),
+        (
+            "dam break, full set, a second copy",
+            bench_case::dam_break_with(100, &[]).1,
+        ),
+        (
+            "dam break, no density diffusion",
+            bench_case::dam_break_with(100, &["density_diffusion={ type = \"None\" }"]).1,
+        ),
+        (
+            "dam break, no viscosity",
+            bench_case::dam_break_with(100, &["viscosity={ type = \"None\" }"]).1,
+        ),
     ];
+    let walls: Vec<(&str, Simulation<DVec2>)> = vec![
+        (
+            "sloshing 163×49, moving walls",
+            bench_case::sloshing_with(&[]).1,
+        ),
+        (
+            "sloshing 163×49, moving walls, a second copy",
+            bench_case::sloshing_with(&[]).1,
+        ),
+        (
+            "sloshing 163×49, fixed walls (tank frame)",
+            bench_case::sloshing_with(&["tank.frame=\"tank_frame\""]).1,
+        ),
+    ];
+    println!();
+    println!("Leaving physics out (2 threads, busy workers; median (lower quartile) ms/step):");
+    println!(
+        "| scene | ms/step | against the first row of its case | anchor array, bytes | pass |"
+    );
+    println!("|---|---|---|---|---|");
+    compare_steps(rounds, terms);
+    compare_steps(rounds, walls);
+}
+
+/// Times the step of each variant in interleaved rounds and prints one row per variant.
+fn compare_steps(rounds: usize, mut variants: Vec<(&str, Simulation<DVec2>)>) {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(2)
         .build()
         .expect("thread pool");
-    let mut sims: Vec<Simulation<DVec2>> = variants
-        .iter()
-        .map(|(_, extra)| bench_case::dam_break_with(100, extra).1)
-        .collect();
+    for (_, sim) in variants.iter_mut() {
+        sim.stage_times = Default::default();
+    }
     let mut times = vec![Vec::new(); variants.len()];
     for _ in 0..rounds {
-        for (sim, samples) in sims.iter_mut().zip(times.iter_mut()) {
+        for ((_, sim), samples) in variants.iter_mut().zip(times.iter_mut()) {
             pool.install(|| {
                 with_busy_workers(true, || {
                     for _ in 0..STEPS_PER_ROUND {
                         let start = Instant::now();
-                        sim.advance(f64::INFINITY).expect("dam break runs");
+                        sim.advance(f64::INFINITY).expect("benchmark case runs");
                         samples.push(start.elapsed().as_secs_f64());
                     }
                 })
             });
         }
     }
-    println!();
-    println!("Leaving a term out (dam break, 20k fluid particles, 2 threads, busy workers; median (lower quartile) ms/step):");
-    println!("| scene | ms/step | against the full set | pass description |");
-    println!("|---|---|---|---|");
-    let full = median(&mut times[0].clone());
-    for ((name, _), (sim, samples)) in variants.iter().zip(sims.iter().zip(times.iter_mut())) {
+    let first = median(&mut times[0].clone());
+    for ((name, sim), samples) in variants.iter().zip(times.iter_mut()) {
         let med = median(samples);
+        let anchor = sim.system.particles.anchor.capacity() * std::mem::size_of::<DVec2>();
+        let steps = samples.len() as f64;
+        let per_step = |d: std::time::Duration| d.as_secs_f64() * 1e3 / steps;
+        let t = &sim.stage_times;
         println!(
-            "| {name} | {:.3} ({:.3}) | {:+.1} % | {} |",
+            "| {name} | {:.3} ({:.3}) | {:+.1} % | {:.3} / {:.3} / {:.3} | {anchor} | {} |",
             med * 1e3,
             quantile(samples, 0.25) * 1e3,
-            100.0 * (med / full - 1.0),
+            100.0 * (med / first - 1.0),
+            per_step(t.neighbour_search),
+            per_step(t.interaction),
+            per_step(t.boundaries),
             sim.system.force.describe()
         );
     }

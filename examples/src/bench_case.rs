@@ -12,6 +12,7 @@ use ressac_core::{DVec2, Scene};
 use ressac_kernels::WendlandC2;
 
 const DAM_BREAK: &str = include_str!("../scenes/dam_break.toml");
+const SLOSHING: &str = include_str!("../scenes/sloshing.toml");
 
 /// The dam break with `n` particles across the column (2n² fluid particles) and Ressac's
 /// default set (Wendland C2, Tait, α = 0.1, δ-SPH with the hydrostatic correction of
@@ -25,14 +26,31 @@ pub fn dam_break(n: usize) -> (Scene, Simulation<DVec2>) {
 /// [`dam_break`] with further scene overrides after Ressac's set (for example
 /// `viscosity={ type = "None" }` to leave a term out).
 pub fn dam_break_with(n: usize, extra: &[&str]) -> (Scene, Simulation<DVec2>) {
+    case_with(DAM_BREAK, 0.146 / n as f64, 0.02, extra)
+}
+
+/// The sloshing tank at the paper's finest SPH resolution (163×49 fluid particles) with
+/// Ressac's set and further overrides (for example `tank.frame="tank_frame"`), advanced to
+/// t = 0.02 s.
+pub fn sloshing_with(extra: &[&str]) -> (Scene, Simulation<DVec2>) {
+    case_with(SLOSHING, 0.002454, 0.02, extra)
+}
+
+/// A shipped scene at `spacing` with Ressac's set and `extra` overrides, advanced to `start_time`.
+fn case_with(
+    scene_text: &str,
+    spacing: f64,
+    start_time: f64,
+    extra: &[&str],
+) -> (Scene, Simulation<DVec2>) {
     crate::link_plugins();
-    let mut overrides = vec![format!("resolution.spacing={}", 0.146 / n as f64)];
+    let mut overrides = vec![format!("resolution.spacing={spacing}")];
     overrides.extend(RESSAC_SET.iter().map(|s| s.to_string()));
     overrides.extend(extra.iter().map(|s| s.to_string()));
-    let scene = Scene::from_toml(DAM_BREAK, &overrides).expect("the dam-break scene parses");
-    let mut sim = scene.build_2d().expect("the dam-break scene builds");
-    while sim.time < 0.02 {
-        sim.advance(0.02).expect("the dam break runs");
+    let scene = Scene::from_toml(scene_text, &overrides).expect("the benchmark scene parses");
+    let mut sim = scene.build_2d().expect("the benchmark scene builds");
+    while sim.time < start_time {
+        sim.advance(start_time).expect("the benchmark case runs");
     }
     (scene, sim)
 }
