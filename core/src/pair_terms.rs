@@ -73,12 +73,13 @@ pub struct ArtificialViscosity {
 impl<V: Vector> ViscosityTerm<V> for ArtificialViscosity {
     #[inline(always)]
     fn acceleration(&self, p: &PairData<V>) -> V {
-        if p.mu >= 0.0 {
-            return V::ZERO;
-        }
+        // Only approaching pairs (μ_ij < 0) are damped. min(μ, 0) makes Π vanish for the
+        // others without a branch: approaching and receding pairs alternate unpredictably,
+        // and a mispredicted branch per pair cost more than the arithmetic it skipped.
+        let mu = p.mu.min(0.0);
         let c_mean = 0.5 * (p.sound_speed_i + p.sound_speed_j);
         let rho_mean = 0.5 * (p.density_i + p.density_j);
-        let pi = (-self.alpha * c_mean * p.mu + self.beta * p.mu * p.mu) / rho_mean;
+        let pi = (-self.alpha * c_mean * mu + self.beta * mu * mu) / rho_mean;
         p.gradient * (-p.mass_j * pi)
     }
 }
