@@ -165,6 +165,25 @@ fn leave_out(rounds: usize) {
     compare_steps(rounds, walls);
 }
 
+/// Times `STEPS_PER_ROUND` steps of `sim` on `pool` (idle workers polling when `busy`) and
+/// appends the step times, s, to `samples`.
+fn time_steps(
+    pool: &rayon::ThreadPool,
+    busy: bool,
+    sim: &mut Simulation<DVec2>,
+    samples: &mut Vec<f64>,
+) {
+    pool.install(|| {
+        with_busy_workers(busy, || {
+            for _ in 0..STEPS_PER_ROUND {
+                let start = Instant::now();
+                sim.advance(f64::INFINITY).expect("benchmark case runs");
+                samples.push(start.elapsed().as_secs_f64());
+            }
+        })
+    });
+}
+
 /// Times the step of each variant in interleaved rounds and prints one row per variant.
 fn compare_steps(rounds: usize, mut variants: Vec<(&str, Simulation<DVec2>)>) {
     let pool = rayon::ThreadPoolBuilder::new()
@@ -177,15 +196,7 @@ fn compare_steps(rounds: usize, mut variants: Vec<(&str, Simulation<DVec2>)>) {
     let mut times = vec![Vec::new(); variants.len()];
     for _ in 0..rounds {
         for ((_, sim), samples) in variants.iter_mut().zip(times.iter_mut()) {
-            pool.install(|| {
-                with_busy_workers(true, || {
-                    for _ in 0..STEPS_PER_ROUND {
-                        let start = Instant::now();
-                        sim.advance(f64::INFINITY).expect("benchmark case runs");
-                        samples.push(start.elapsed().as_secs_f64());
-                    }
-                })
-            });
+            time_steps(&pool, true, sim, samples);
         }
     }
     let first = median(&mut times[0].clone());
@@ -278,15 +289,7 @@ fn main() {
                 .zip(per_configuration.iter_mut())
                 .zip(per_configuration_sims.iter_mut())
             {
-                pools[pool].install(|| {
-                    with_busy_workers(busy, || {
-                        for _ in 0..STEPS_PER_ROUND {
-                            let start = Instant::now();
-                            sim.advance(f64::INFINITY).expect("dam break runs");
-                            samples.push(start.elapsed().as_secs_f64());
-                        }
-                    })
-                });
+                time_steps(&pools[pool], busy, sim, samples);
             }
         }
     }
