@@ -31,16 +31,12 @@ use std::time::Instant;
 const STEPS_PER_ROUND: usize = 5;
 
 /// Interleaved timing of the run-time selected pass against the hard-coded one, on 2 threads.
-fn plugin_selection(rounds: usize, sizes: &[usize]) {
+fn plugin_selection(pool: &rayon::ThreadPool, rounds: usize, sizes: &[usize]) {
     use ressac_core::force::ForceModel;
     println!();
     println!("Interaction pass, run-time selection against plugins chosen in Rust code (2 threads; median (min) ms):");
     println!("| particles | scene file | Rust code | difference of medians | of minima |");
     println!("|---|---|---|---|---|");
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(2)
-        .build()
-        .expect("thread pool");
     for &n in sizes {
         let (scene, sim) = bench_case::dam_break(n);
         let hard_coded = bench_case::hard_coded_pass(&scene);
@@ -121,7 +117,7 @@ fn reference_workload() -> f64 {
 /// threads with busy workers. A term left out is a zero-sized type in the monomorphised
 /// pass (no arithmetic, no per-particle array); fixed walls skip the walls' re-sort and have
 /// no anchor array.
-fn leave_out(rounds: usize) {
+fn leave_out(pool: &rayon::ThreadPool, rounds: usize) {
     // The full set twice: the difference between the two is the resolution of the comparison.
     let terms: Vec<(&str, Simulation<DVec2>)> = vec![
         (
@@ -161,8 +157,8 @@ fn leave_out(rounds: usize) {
         "| scene | ms/step | against the first row of its case | anchor array, bytes | pass |"
     );
     println!("|---|---|---|---|---|");
-    compare_steps(rounds, terms);
-    compare_steps(rounds, walls);
+    compare_steps(pool, rounds, terms);
+    compare_steps(pool, rounds, walls);
 }
 
 /// Times `STEPS_PER_ROUND` steps of `sim` on `pool` (idle workers polling when `busy`) and
@@ -185,18 +181,18 @@ fn time_steps(
 }
 
 /// Times the step of each variant in interleaved rounds and prints one row per variant.
-fn compare_steps(rounds: usize, mut variants: Vec<(&str, Simulation<DVec2>)>) {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(2)
-        .build()
-        .expect("thread pool");
+fn compare_steps(
+    pool: &rayon::ThreadPool,
+    rounds: usize,
+    mut variants: Vec<(&str, Simulation<DVec2>)>,
+) {
     for (_, sim) in variants.iter_mut() {
         sim.stage_times = Default::default();
     }
     let mut times = vec![Vec::new(); variants.len()];
     for _ in 0..rounds {
         for ((_, sim), samples) in variants.iter_mut().zip(times.iter_mut()) {
-            time_steps(&pool, true, sim, samples);
+            time_steps(pool, true, sim, samples);
         }
     }
     let first = median(&mut times[0].clone());
@@ -367,6 +363,7 @@ fn main() {
             );
         }
     }
-    plugin_selection(rounds, &sizes);
-    leave_out(rounds);
+    // Both comparisons run on the 2-thread pool.
+    plugin_selection(&pools[1], rounds, &sizes);
+    leave_out(&pools[1], rounds);
 }
