@@ -156,37 +156,83 @@ impl<V: Vector> Particles<V> {
         fit_spare(&mut s.id, &self.id);
         fit_spare(&mut s.body, &self.body);
         let c = SORT_CHUNK;
-        (
-            s.position[..m].par_chunks_mut(c),
-            s.velocity[..m].par_chunks_mut(c),
-            s.acceleration[..m].par_chunks_mut(c),
-            s.density[..m].par_chunks_mut(c),
-            s.density_rate[..m].par_chunks_mut(c),
-            s.mass[..m].par_chunks_mut(c),
-            s.id[..m].par_chunks_mut(c),
-            s.body[..m].par_chunks_mut(c),
-            order.par_chunks(c),
-        )
-            .into_par_iter()
-            .for_each(|(x, v, a, rho, rate, mass, id, body, o)| {
-                gather_serial(x, &self.position, o);
-                gather_serial(v, &self.velocity, o);
-                gather_serial(a, &self.acceleration, o);
-                gather_serial(rho, &self.density, o);
-                gather_serial(rate, &self.density_rate, o);
-                gather_serial(mass, &self.mass, o);
-                gather_serial(id, &self.id, o);
-                gather_serial(body, &self.body, o);
-            });
-        swap_outside(&mut self.position, &mut s.position, 0..m);
-        swap_outside(&mut self.velocity, &mut s.velocity, 0..m);
-        swap_outside(&mut self.acceleration, &mut s.acceleration, 0..m);
-        swap_outside(&mut self.density, &mut s.density, 0..m);
-        swap_outside(&mut self.density_rate, &mut s.density_rate, 0..m);
-        swap_outside(&mut self.mass, &mut s.mass, 0..m);
-        swap_outside(&mut self.id, &mut s.id, 0..m);
-        swap_outside(&mut self.body, &mut s.body, 0..m);
+        // The walls' values (after the fluid) are copied into the spares while the fluid is
+        // gathered, not after it on one thread.
+        let (x, x_walls) = s.position.split_at_mut(m);
+        let (v, v_walls) = s.velocity.split_at_mut(m);
+        let (a, a_walls) = s.acceleration.split_at_mut(m);
+        let (rho, rho_walls) = s.density.split_at_mut(m);
+        let (rate, rate_walls) = s.density_rate.split_at_mut(m);
+        let (mass, mass_walls) = s.mass.split_at_mut(m);
+        let (id, id_walls) = s.id.split_at_mut(m);
+        let (body, body_walls) = s.body.split_at_mut(m);
+        let this = Fields {
+            position: &self.position,
+            velocity: &self.velocity,
+            acceleration: &self.acceleration,
+            density: &self.density,
+            density_rate: &self.density_rate,
+            mass: &self.mass,
+            id: &self.id,
+            body: &self.body,
+        };
+        rayon::join(
+            || {
+                (
+                    x.par_chunks_mut(c),
+                    v.par_chunks_mut(c),
+                    a.par_chunks_mut(c),
+                    rho.par_chunks_mut(c),
+                    rate.par_chunks_mut(c),
+                    mass.par_chunks_mut(c),
+                    id.par_chunks_mut(c),
+                    body.par_chunks_mut(c),
+                    order.par_chunks(c),
+                )
+                    .into_par_iter()
+                    .for_each(|(x, v, a, rho, rate, mass, id, body, o)| {
+                        gather_serial(x, this.position, o);
+                        gather_serial(v, this.velocity, o);
+                        gather_serial(a, this.acceleration, o);
+                        gather_serial(rho, this.density, o);
+                        gather_serial(rate, this.density_rate, o);
+                        gather_serial(mass, this.mass, o);
+                        gather_serial(id, this.id, o);
+                        gather_serial(body, this.body, o);
+                    })
+            },
+            || {
+                x_walls.copy_from_slice(&this.position[m..]);
+                v_walls.copy_from_slice(&this.velocity[m..]);
+                a_walls.copy_from_slice(&this.acceleration[m..]);
+                rho_walls.copy_from_slice(&this.density[m..]);
+                rate_walls.copy_from_slice(&this.density_rate[m..]);
+                mass_walls.copy_from_slice(&this.mass[m..]);
+                id_walls.copy_from_slice(&this.id[m..]);
+                body_walls.copy_from_slice(&this.body[m..]);
+            },
+        );
+        std::mem::swap(&mut self.position, &mut s.position);
+        std::mem::swap(&mut self.velocity, &mut s.velocity);
+        std::mem::swap(&mut self.acceleration, &mut s.acceleration);
+        std::mem::swap(&mut self.density, &mut s.density);
+        std::mem::swap(&mut self.density_rate, &mut s.density_rate);
+        std::mem::swap(&mut self.mass, &mut s.mass);
+        std::mem::swap(&mut self.id, &mut s.id);
+        std::mem::swap(&mut self.body, &mut s.body);
     }
+}
+
+/// The permuted fields of [`Particles`], borrowed apart from the spares.
+struct Fields<'a, V> {
+    position: &'a [V],
+    velocity: &'a [V],
+    acceleration: &'a [V],
+    density: &'a [f64],
+    density_rate: &'a [f64],
+    mass: &'a [f64],
+    id: &'a [u32],
+    body: &'a [u16],
 }
 
 /// Sizes a spare buffer like its field (once: a no-op between sorts).

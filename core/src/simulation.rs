@@ -324,13 +324,20 @@ impl<V: Vector> OdeSystem for SphSystem<V> {
         let body_acceleration = self.body_acceleration(t);
         let (tank_velocity, tank_acceleration) = self.tank_kinematics(t);
         {
+            // Pressure, sound speed and p/ρ² of every particle in one region (each region
+            // is a barrier for both threads); the walls' p/ρ² is redone after the wall model
+            // has set their pressure and density.
             let p = &mut self.particles;
             let eos = &*self.eos;
             p.density
                 .par_chunks(ELEMENTWISE_CHUNK)
                 .zip(p.pressure.par_chunks_mut(ELEMENTWISE_CHUNK))
                 .zip(p.sound_speed.par_chunks_mut(ELEMENTWISE_CHUNK))
-                .for_each(|((rho, pressure), c)| eos.evaluate(rho, pressure, c));
+                .zip(p.pressure_term.par_chunks_mut(ELEMENTWISE_CHUNK))
+                .for_each(|(((rho, pressure), c), term)| {
+                    eos.evaluate(rho, pressure, c);
+                    pressure_terms(term, pressure, rho);
+                });
         }
         let force = &*self.force;
         let kernel = |r: f64| force.kernel_value(r);
@@ -356,16 +363,22 @@ impl<V: Vector> OdeSystem for SphSystem<V> {
             self.wall.prepare(&mut prepare);
         }
         {
+            // A wall model sets only boundary entries (see `WallPrepare`).
             let p = &mut self.particles;
-            p.pressure_term
-                .par_chunks_mut(ELEMENTWISE_CHUNK)
-                .zip(p.pressure.par_chunks(ELEMENTWISE_CHUNK))
-                .zip(p.density.par_chunks(ELEMENTWISE_CHUNK))
-                .for_each(|((term, pressure), rho)| {
-                    for ((t, &p), &r) in term.iter_mut().zip(pressure).zip(rho) {
-                        *t = p / (r * r);
-                    }
-                });
+            let nf = p.fluid_count;
+            let (term, pressure, rho) = (
+                &mut p.pressure_term[nf..],
+                &p.pressure[nf..],
+                &p.density[nf..],
+            );
+            if term.len() < 2 * ELEMENTWISE_CHUNK {
+                pressure_terms(term, pressure, rho);
+            } else {
+                term.par_chunks_mut(ELEMENTWISE_CHUNK)
+                    .zip(pressure.par_chunks(ELEMENTWISE_CHUNK))
+                    .zip(rho.par_chunks(ELEMENTWISE_CHUNK))
+                    .for_each(|((term, pressure), rho)| pressure_terms(term, pressure, rho));
+            }
         }
         let interaction_start = Instant::now();
         self.boundary_time += interaction_start - started;
@@ -748,6 +761,14 @@ impl<V: Vector> Simulation<V> {
             });
         }
         Ok(())
+    }
+}
+
+/// `term = p / ρ²`, the pressure factor of the momentum equation's symmetric form
+/// (Monaghan 1992).
+fn pressure_terms(term: &mut [f64], pressure: &[f64], rho: &[f64]) {
+    for ((t, &p), &r) in term.iter_mut().zip(pressure).zip(rho) {
+        *t = p / (r * r);
     }
 }
 

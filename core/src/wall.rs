@@ -90,7 +90,9 @@ pub trait WallModel<V: Vector>: Send + Sync {
     fn needs_viscous_velocity(&self) -> bool {
         false
     }
-    /// Sets boundary pressure, density and velocity before the interaction pass.
+    /// Sets boundary pressure, density and velocity before the interaction pass. Fluid
+    /// entries must stay as they are: the fluid's p/ρ² is computed before this call, and
+    /// only the walls' after it.
     fn prepare(&self, _context: &mut WallPrepare<V>) {}
     /// Adds wall forces to the fluid accelerations (`acceleration[..fluid_count]`).
     fn add_forces(&self, _context: &WallForces<V>, _acceleration: &mut [V]) {}

@@ -27,7 +27,9 @@ use ressac_core::DVec2;
 use ressac_examples::bench_case;
 use std::time::Instant;
 
-/// Steps timed per configuration and round.
+/// Steps timed per configuration and round, after one untimed step that brings the
+/// configuration's particles back into the caches (the other configurations of the round
+/// evicted them; in a run, each step finds the previous step's data there).
 const STEPS_PER_ROUND: usize = 5;
 
 /// Interleaved timing of the run-time selected pass against the hard-coded one, on 2 threads.
@@ -161,8 +163,9 @@ fn leave_out(pool: &rayon::ThreadPool, rounds: usize) {
     compare_steps(pool, rounds, walls);
 }
 
-/// Times `STEPS_PER_ROUND` steps of `sim` on `pool` (idle workers polling when `busy`) and
-/// appends the step times, s, to `samples`.
+/// Times `STEPS_PER_ROUND` steps of `sim` on `pool` (idle workers polling when `busy`), after
+/// one untimed warm-up step left out of the stage times too, and appends the step times, s,
+/// to `samples`.
 fn time_steps(
     pool: &rayon::ThreadPool,
     busy: bool,
@@ -171,6 +174,9 @@ fn time_steps(
 ) {
     pool.install(|| {
         with_busy_workers(busy, || {
+            let stage_times = sim.stage_times.clone();
+            sim.advance(f64::INFINITY).expect("benchmark case runs");
+            sim.stage_times = stage_times;
             for _ in 0..STEPS_PER_ROUND {
                 let start = Instant::now();
                 sim.advance(f64::INFINITY).expect("benchmark case runs");
