@@ -5,7 +5,11 @@
 //! configuration alike and the ratios (speed-up, growth of the cost from 5k to 80k fluid
 //! particles) stay meaningful where back-to-back criterion runs drift by ±20 %. A perfectly
 //! parallel reference workload, timed in the same rounds, gives the machine's own 2-thread
-//! speed-up at the time.
+//! speed-up at the time. The speed-up is given twice: as the ratio of the overall medians,
+//! and as the median of the per-round ratios, which pairs samples taken a second apart.
+//! The cost per particle-step is given over all particles and over fluid particles (a
+//! wall particle costs a fraction of a fluid one, and the walls' share of the dam break
+//! falls from 33 % at 5k fluid particles to 11 % at 80k).
 //!
 //! The scheme is the benchmarks' (Ressac's default set: Wendland C2, Tait, α = 0.1, δ-SPH with
 //! the hydrostatic correction of Fourtakas, generalised walls, the symplectic integrator with
@@ -156,9 +160,9 @@ fn leave_out(pool: &rayon::ThreadPool, rounds: usize) {
     println!();
     println!("Leaving physics out (2 threads, busy workers; median (lower quartile) ms/step):");
     println!(
-        "| scene | ms/step | against the first row of its case | anchor array, bytes | pass |"
+        "| scene | ms/step | against the first row of its case | sort / pass / walls, ms per step | anchor array, bytes | pass |"
     );
-    println!("|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|");
     compare_steps(pool, rounds, terms);
     compare_steps(pool, rounds, walls);
 }
@@ -219,6 +223,32 @@ fn compare_steps(
             sim.system.force.describe()
         );
     }
+}
+
+/// Least-squares costs `(a, b)` of `t = f a + w b` for points `(f, w, t)` (the 2×2 normal
+/// equations).
+fn fit_two_costs(points: &[(f64, f64, f64)]) -> (f64, f64) {
+    let (mut ff, mut fw, mut ww, mut ft, mut wt) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for &(f, w, t) in points {
+        ff += f * f;
+        fw += f * w;
+        ww += w * w;
+        ft += f * t;
+        wt += w * t;
+    }
+    let det = ff * ww - fw * fw;
+    ((ft * ww - wt * fw) / det, (ff * wt - fw * ft) / det)
+}
+
+/// The speed-up of each round: the median time of its `per_round` samples in `base` over the
+/// median of its samples in `other` (both in round order). A round lasts a second or two, so
+/// both sides of a ratio see the same phase of a shared machine, where the ratio of the
+/// overall medians may pair a slow phase of one with a fast phase of the other.
+fn round_ratios(base: &[f64], other: &[f64], per_round: usize) -> Vec<f64> {
+    base.chunks(per_round)
+        .zip(other.chunks(per_round))
+        .map(|(b, o)| median(&mut b.to_vec()) / median(&mut o.to_vec()))
+        .collect()
 }
 
 fn median(values: &mut [f64]) -> f64 {
@@ -298,10 +328,11 @@ fn main() {
     println!(
         "{rounds} rounds × {STEPS_PER_ROUND} steps per configuration, interleaved; median (min) of the step times"
     );
-    println!("| particles (fluid) | threads | ms/step: median (min) [lower quartile] | particle-steps/s: median (min) [lower quartile] | fluid particle-steps/s (median) | cost/particle-step vs smallest: median [lower quartile] | speed-up: median [lower quartile] |");
-    println!("|---|---|---|---|---|---|---|");
+    println!("| particles (fluid) | threads | ms/step: median (min) [lower quartile] | particle-steps/s: median (min) [lower quartile] | fluid particle-steps/s (median) | cost/particle-step vs smallest: median [lower quartile] | cost/fluid particle-step vs smallest (median) | speed-up: median [lower quartile] | speed-up per round: median [quartiles] |");
+    println!("|---|---|---|---|---|---|---|---|---|");
     let mut base_cost = vec![0.0; configurations.len()];
     let mut base_quartile_cost = vec![0.0; configurations.len()];
+    let mut base_fluid_cost = vec![0.0; configurations.len()];
     for (k, (per_configuration_sims, per_configuration)) in
         sims.iter().zip(times.iter_mut()).enumerate()
     {
@@ -310,6 +341,11 @@ fn main() {
         let fluid = sim.system.particles.fluid_count as f64;
         let one_thread = median(&mut per_configuration[0].clone());
         let one_thread_quartile = quantile(&mut per_configuration[0].clone(), 0.25);
+        // Before the samples are sorted below: the speed-up within each round.
+        let paired: Vec<Vec<f64>> = per_configuration
+            .iter()
+            .map(|samples| round_ratios(&per_configuration[0], samples, STEPS_PER_ROUND))
+            .collect();
         for (c, samples) in per_configuration.iter_mut().enumerate() {
             let min = samples.iter().copied().fold(f64::INFINITY, f64::min);
             let med = median(samples);
@@ -319,9 +355,11 @@ fn main() {
             if k == 0 {
                 base_cost[c] = cost;
                 base_quartile_cost[c] = quartile_cost;
+                base_fluid_cost[c] = med / fluid;
             }
+            let mut ratios = paired[c].clone();
             println!(
-                "| {particles} ({fluid}) | {} | {:.3} ({:.3}) [{:.3}] | {:.3e} ({:.3e}) [{:.3e}] | {:.3e} | {:+.1} % [{:+.1} %] | {} |",
+                "| {particles} ({fluid}) | {} | {:.3} ({:.3}) [{:.3}] | {:.3e} ({:.3e}) [{:.3e}] | {:.3e} | {:+.1} % [{:+.1} %] | {:+.1} % | {} | {} |",
                 label(c),
                 med * 1e3,
                 min * 1e3,
@@ -332,21 +370,67 @@ fn main() {
                 fluid / med,
                 100.0 * (cost / base_cost[c] - 1.0),
                 100.0 * (quartile_cost / base_quartile_cost[c] - 1.0),
+                100.0 * (med / fluid / base_fluid_cost[c] - 1.0),
                 if c == 0 {
                     "–".to_string()
                 } else {
                     format!("{:.2} [{:.2}]", one_thread / med, one_thread_quartile / quartile)
                 },
+                if c == 0 {
+                    "–".to_string()
+                } else {
+                    format!(
+                        "{:.2} [{:.2}–{:.2}]",
+                        median(&mut ratios),
+                        quantile(&mut ratios, 0.25),
+                        quantile(&mut ratios, 0.75)
+                    )
+                },
+            );
+        }
+    }
+    // t = n_fluid c_fluid + n_wall c_wall, fitted to the medians of all sizes: whether the
+    // step's cost is linear in the two particle counts (residuals) and what a particle of
+    // each kind costs.
+    if sizes.len() >= 2 {
+        println!();
+        println!("Least-squares fit of the median step time, t = n_fluid c_fluid + n_wall c_wall:");
+        for (c, _) in configurations.iter().enumerate() {
+            let points: Vec<(f64, f64, f64)> = sims
+                .iter()
+                .zip(times.iter())
+                .map(|(per_configuration_sims, per_configuration)| {
+                    let p = &per_configuration_sims[c].system.particles;
+                    let fluid = p.fluid_count as f64;
+                    let walls = (p.len() - p.fluid_count) as f64;
+                    (fluid, walls, median(&mut per_configuration[c].clone()))
+                })
+                .collect();
+            let (c_fluid, c_wall) = fit_two_costs(&points);
+            let worst = points
+                .iter()
+                .map(|&(f, w, t)| ((f * c_fluid + w * c_wall) / t - 1.0).abs())
+                .fold(0.0, f64::max);
+            println!(
+                "{} thread(s): c_fluid = {:.3} µs, c_wall = {:.3} µs; largest residual {:.1} % of the step",
+                label(c),
+                c_fluid * 1e6,
+                c_wall * 1e6,
+                100.0 * worst
             );
         }
     }
     let (one, two) = (reference[0].clone(), reference[1].clone());
+    let mut reference_ratios = round_ratios(&one, &two, 1);
     println!(
-        "Machine reference (independent multiply-add chains, no memory traffic, one parallel region): 1 thread {:.3} ms, 2 threads {:.3} ms (medians); speed-up {:.2} [lower quartiles {:.2}]",
+        "Machine reference (independent multiply-add chains, no memory traffic, one parallel region): 1 thread {:.3} ms, 2 threads {:.3} ms (medians); speed-up {:.2} [lower quartiles {:.2}]; per round {:.2} [{:.2}–{:.2}]",
         median(&mut one.clone()) * 1e3,
         median(&mut two.clone()) * 1e3,
         median(&mut one.clone()) / median(&mut two.clone()),
-        quantile(&mut one.clone(), 0.25) / quantile(&mut two.clone(), 0.25)
+        quantile(&mut one.clone(), 0.25) / quantile(&mut two.clone(), 0.25),
+        median(&mut reference_ratios),
+        quantile(&mut reference_ratios, 0.25),
+        quantile(&mut reference_ratios, 0.75)
     );
     println!();
     println!(
