@@ -225,21 +225,6 @@ fn compare_steps(
     }
 }
 
-/// Least-squares costs `(a, b)` of `t = f a + w b` for points `(f, w, t)` (the 2×2 normal
-/// equations).
-fn fit_two_costs(points: &[(f64, f64, f64)]) -> (f64, f64) {
-    let (mut ff, mut fw, mut ww, mut ft, mut wt) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for &(f, w, t) in points {
-        ff += f * f;
-        fw += f * w;
-        ww += w * w;
-        ft += f * t;
-        wt += w * t;
-    }
-    let det = ff * ww - fw * fw;
-    ((ft * ww - wt * fw) / det, (ff * wt - fw * ft) / det)
-}
-
 /// The speed-up of each round: the median time of its `per_round` samples in `base` over the
 /// median of its samples in `other` (both in round order). A round lasts a second or two, so
 /// both sides of a ratio see the same phase of a shared machine, where the ratio of the
@@ -386,37 +371,6 @@ fn main() {
                         quantile(&mut ratios, 0.75)
                     )
                 },
-            );
-        }
-    }
-    // t = n_fluid c_fluid + n_wall c_wall, fitted to the medians of all sizes: whether the
-    // step's cost is linear in the two particle counts (residuals) and what a particle of
-    // each kind costs.
-    if sizes.len() >= 2 {
-        println!();
-        println!("Least-squares fit of the median step time, t = n_fluid c_fluid + n_wall c_wall:");
-        for (c, _) in configurations.iter().enumerate() {
-            let points: Vec<(f64, f64, f64)> = sims
-                .iter()
-                .zip(times.iter())
-                .map(|(per_configuration_sims, per_configuration)| {
-                    let p = &per_configuration_sims[c].system.particles;
-                    let fluid = p.fluid_count as f64;
-                    let walls = (p.len() - p.fluid_count) as f64;
-                    (fluid, walls, median(&mut per_configuration[c].clone()))
-                })
-                .collect();
-            let (c_fluid, c_wall) = fit_two_costs(&points);
-            let worst = points
-                .iter()
-                .map(|&(f, w, t)| ((f * c_fluid + w * c_wall) / t - 1.0).abs())
-                .fold(0.0, f64::max);
-            println!(
-                "{} thread(s): c_fluid = {:.3} µs, c_wall = {:.3} µs; largest residual {:.1} % of the step",
-                label(c),
-                c_fluid * 1e6,
-                c_wall * 1e6,
-                100.0 * worst
             );
         }
     }
