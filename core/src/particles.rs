@@ -166,16 +166,6 @@ impl<V: Vector> Particles<V> {
         let (mass, mass_walls) = s.mass.split_at_mut(m);
         let (id, id_walls) = s.id.split_at_mut(m);
         let (body, body_walls) = s.body.split_at_mut(m);
-        let this = Fields {
-            position: &self.position,
-            velocity: &self.velocity,
-            acceleration: &self.acceleration,
-            density: &self.density,
-            density_rate: &self.density_rate,
-            mass: &self.mass,
-            id: &self.id,
-            body: &self.body,
-        };
         rayon::join(
             || {
                 (
@@ -191,25 +181,25 @@ impl<V: Vector> Particles<V> {
                 )
                     .into_par_iter()
                     .for_each(|(x, v, a, rho, rate, mass, id, body, o)| {
-                        gather_serial(x, this.position, o);
-                        gather_serial(v, this.velocity, o);
-                        gather_serial(a, this.acceleration, o);
-                        gather_serial(rho, this.density, o);
-                        gather_serial(rate, this.density_rate, o);
-                        gather_serial(mass, this.mass, o);
-                        gather_serial(id, this.id, o);
-                        gather_serial(body, this.body, o);
+                        gather_serial(x, &self.position, o);
+                        gather_serial(v, &self.velocity, o);
+                        gather_serial(a, &self.acceleration, o);
+                        gather_serial(rho, &self.density, o);
+                        gather_serial(rate, &self.density_rate, o);
+                        gather_serial(mass, &self.mass, o);
+                        gather_serial(id, &self.id, o);
+                        gather_serial(body, &self.body, o);
                     })
             },
             || {
-                x_walls.copy_from_slice(&this.position[m..]);
-                v_walls.copy_from_slice(&this.velocity[m..]);
-                a_walls.copy_from_slice(&this.acceleration[m..]);
-                rho_walls.copy_from_slice(&this.density[m..]);
-                rate_walls.copy_from_slice(&this.density_rate[m..]);
-                mass_walls.copy_from_slice(&this.mass[m..]);
-                id_walls.copy_from_slice(&this.id[m..]);
-                body_walls.copy_from_slice(&this.body[m..]);
+                x_walls.copy_from_slice(&self.position[m..]);
+                v_walls.copy_from_slice(&self.velocity[m..]);
+                a_walls.copy_from_slice(&self.acceleration[m..]);
+                rho_walls.copy_from_slice(&self.density[m..]);
+                rate_walls.copy_from_slice(&self.density_rate[m..]);
+                mass_walls.copy_from_slice(&self.mass[m..]);
+                id_walls.copy_from_slice(&self.id[m..]);
+                body_walls.copy_from_slice(&self.body[m..]);
             },
         );
         std::mem::swap(&mut self.position, &mut s.position);
@@ -221,18 +211,6 @@ impl<V: Vector> Particles<V> {
         std::mem::swap(&mut self.id, &mut s.id);
         std::mem::swap(&mut self.body, &mut s.body);
     }
-}
-
-/// The permuted fields of [`Particles`], borrowed apart from the spares.
-struct Fields<'a, V> {
-    position: &'a [V],
-    velocity: &'a [V],
-    acceleration: &'a [V],
-    density: &'a [f64],
-    density_rate: &'a [f64],
-    mass: &'a [f64],
-    id: &'a [u32],
-    body: &'a [u16],
 }
 
 /// Sizes a spare buffer like its field (once: a no-op between sorts).

@@ -371,14 +371,10 @@ impl<V: Vector> OdeSystem for SphSystem<V> {
                 &p.pressure[nf..],
                 &p.density[nf..],
             );
-            if term.len() < 2 * ELEMENTWISE_CHUNK {
-                pressure_terms(term, pressure, rho);
-            } else {
-                term.par_chunks_mut(ELEMENTWISE_CHUNK)
-                    .zip(pressure.par_chunks(ELEMENTWISE_CHUNK))
-                    .zip(rho.par_chunks(ELEMENTWISE_CHUNK))
-                    .for_each(|((term, pressure), rho)| pressure_terms(term, pressure, rho));
-            }
+            term.par_chunks_mut(ELEMENTWISE_CHUNK)
+                .zip(pressure.par_chunks(ELEMENTWISE_CHUNK))
+                .zip(rho.par_chunks(ELEMENTWISE_CHUNK))
+                .for_each(|((term, pressure), rho)| pressure_terms(term, pressure, rho));
         }
         let interaction_start = Instant::now();
         self.boundary_time += interaction_start - started;

@@ -76,8 +76,7 @@ fn plugin_selection(pool: &rayon::ThreadPool, rounds: usize, sizes: &[usize]) {
                 }
             }
         });
-        let min = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
-        let (dmin, fmin) = (min(&dynamic), min(&fixed));
+        let (dmin, fmin) = (minimum(&dynamic), minimum(&fixed));
         let (dmed, fmed) = (median(&mut dynamic), median(&mut fixed));
         println!(
             "| {} | {:.3} ({:.3}) | {:.3} ({:.3}) | {:+.1} % | {:+.1} % |",
@@ -236,6 +235,10 @@ fn round_ratios(base: &[f64], other: &[f64], per_round: usize) -> Vec<f64> {
         .collect()
 }
 
+fn minimum(values: &[f64]) -> f64 {
+    values.iter().copied().fold(f64::INFINITY, f64::min)
+}
+
 fn median(values: &mut [f64]) -> f64 {
     quantile(values, 0.5)
 }
@@ -332,7 +335,7 @@ fn main() {
             .map(|samples| round_ratios(&per_configuration[0], samples, STEPS_PER_ROUND))
             .collect();
         for (c, samples) in per_configuration.iter_mut().enumerate() {
-            let min = samples.iter().copied().fold(f64::INFINITY, f64::min);
+            let min = minimum(samples);
             let med = median(samples);
             let quartile = quantile(samples, 0.25);
             let cost = med / particles;
@@ -374,14 +377,16 @@ fn main() {
             );
         }
     }
-    let (one, two) = (reference[0].clone(), reference[1].clone());
-    let mut reference_ratios = round_ratios(&one, &two, 1);
+    // The per-round ratios first: the medians below sort the samples.
+    let mut reference_ratios = round_ratios(&reference[0], &reference[1], 1);
+    let (one, two) = reference.split_at_mut(1);
+    let (one, two) = (&mut one[0], &mut two[0]);
     println!(
         "Machine reference (independent multiply-add chains, no memory traffic, one parallel region): 1 thread {:.3} ms, 2 threads {:.3} ms (medians); speed-up {:.2} [lower quartiles {:.2}]; per round {:.2} [{:.2}–{:.2}]",
-        median(&mut one.clone()) * 1e3,
-        median(&mut two.clone()) * 1e3,
-        median(&mut one.clone()) / median(&mut two.clone()),
-        quantile(&mut one.clone(), 0.25) / quantile(&mut two.clone(), 0.25),
+        median(one) * 1e3,
+        median(two) * 1e3,
+        median(one) / median(two),
+        quantile(one, 0.25) / quantile(two, 0.25),
         median(&mut reference_ratios),
         quantile(&mut reference_ratios, 0.25),
         quantile(&mut reference_ratios, 0.75)
