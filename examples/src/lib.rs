@@ -43,6 +43,11 @@ impl From<Error> for CliError {
     }
 }
 
+/// Ressac's recommended plugin set as `--set` overrides (applied over a case's scene).
+pub fn recommended_set() -> Result<Vec<String>, CliError> {
+    Ok(validate::RESSAC_SET.iter().map(|s| s.to_string()).collect())
+}
+
 /// Reads a scene file, applies `key=value` overrides and validates it.
 pub fn load_scene(path: &Path, overrides: &[String]) -> Result<Scene, CliError> {
     link_plugins();
