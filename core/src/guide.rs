@@ -12,10 +12,10 @@
 //!
 //! | physics | implement | scene section | called |
 //! |---|---|---|---|
-//! | smoothing kernel | [`Kernel`] + [`KernelPlugin`] | `[kernel] type = ".."` | inlined in the pair loop |
+//! | smoothing kernel | [`Kernel`], registered with [`kernel_plugin!`](crate::kernel_plugin) | `[kernel] type = ".."` | inlined in the pair loop |
 //! | equation of state | [`EquationOfState`] | `[eos] type = ".."` | once per particle per evaluation, batched |
 //! | time integration | [`Integrator`] | `[integrator] type = ".."` | once per step |
-//! | walls | [`WallPlugin`] → [`WallModel`] | `[wall] type = ".."` | before and after the interaction pass |
+//! | walls | [`WallModel`], registered with [`wall_plugin!`](crate::wall_plugin) | `[wall] type = ".."` | before and after the interaction pass |
 //! | measurements | [`GaugePlugin`] → [`Gauge`] | `[[gauges]] type = ".."` | every `run.gauge_interval` |
 //! | tank motion | [`Motion`] | `[tank.motion] type = ".."` | every evaluation |
 //! | viscosity, density diffusion | [`ViscosityTerm`], [`DiffusionTerm`] | `[viscosity]`, `[density_diffusion]` | inlined in the pair loop |
@@ -127,9 +127,9 @@
 //! use ressac_core::force::{ExtraPairPass, ForceModel, ForceSpec, PassInput, PassOutput};
 //! use ressac_core::gauges::{Gauge, GaugePlugin, GaugeView};
 //! use ressac_core::integrator::{Integrator, OdeSystem};
-//! use ressac_core::kernel::{Kernel, KernelPlugin};
+//! use ressac_core::kernel::Kernel;
 //! use ressac_core::neighbours::ParticleSet;
-//! use ressac_core::wall::{WallModel, WallPlugin, WallPrepare};
+//! use ressac_core::wall::{WallModel, WallPrepare};
 //! use ressac_core::{DVec2, DVec3, RunError, Scene, SceneError, Vector};
 //! use serde::{Deserialize, Serialize};
 //!
@@ -147,11 +147,7 @@
 //!         [35.0 / 64.0, 1.0 / pi, 315.0 / (512.0 * pi)][dim - 1]
 //!     }
 //! }
-//! #[typetag::serde(name = "Bell")]
-//! impl KernelPlugin for Bell {
-//!     fn force_model_2d(&self, spec: &ForceSpec) -> Box<dyn ForceModel<DVec2>> { spec.build(*self) }
-//!     fn force_model_3d(&self, spec: &ForceSpec) -> Box<dyn ForceModel<DVec3>> { spec.build(*self) }
-//! }
+//! ressac_core::kernel_plugin!(Bell, "Bell");
 //!
 //! // An equation of state: Tait, p = B((ρ/ρ0)^7 − 1), B = c0² ρ0 / 7.
 //! #[derive(Clone, Debug, Default, Serialize, Deserialize)]
@@ -209,10 +205,7 @@
 //!         }
 //!     }
 //! }
-//! #[typetag::serde(name = "Dynamic")]
-//! impl WallPlugin for Dynamic {
-//!     fn build_2d(&self) -> Result<Box<dyn WallModel<DVec2>>, SceneError> { Ok(Box::new(Dynamic)) }
-//! }
+//! ressac_core::wall_plugin!(Dynamic, "Dynamic");
 //!
 //! // A gauge: the largest fluid density.
 //! #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -395,7 +388,7 @@
 //! [`Kernel::shape_derivative_over_q`]: crate::kernel::Kernel::shape_derivative_over_q
 //! [`Kernel::support`]: crate::kernel::Kernel::support
 //! [`Kernel::normalisation`]: crate::kernel::Kernel::normalisation
-//! [`KernelPlugin`]: crate::kernel::KernelPlugin
+//! [`KernelPlugin`]: crate::plugin::KernelPlugin
 //! [`DynKernel`]: crate::kernel::DynKernel
 //! [`clone_via_json`]: crate::scene::clone_via_json
 //! [`KernelEval::gradient_factor`]: crate::kernel::KernelEval::gradient_factor

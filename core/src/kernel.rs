@@ -1,13 +1,11 @@
-//! Smoothing kernels: the static [`Kernel`] trait used inside the pair loop, the
-//! [`KernelPlugin`] trait that names a kernel in a scene file, and [`KernelEval`], a kernel
-//! bound to a smoothing length and a dimension.
+//! Smoothing kernels: the static [`Kernel`] trait used inside the pair loop and
+//! [`KernelEval`], a kernel bound to a smoothing length and a dimension. A kernel's name in a
+//! scene file is [`crate::plugin::KernelPlugin`].
 //!
 //! A kernel is written as `W(r, h) = σ_d / h^d · f(q)` with `q = r / h`, where `f` is the
 //! dimensionless shape and `σ_d` the normalisation that makes `∫ W dV = 1` in `d` dimensions.
 //! Its gradient is `∇_i W_ij = σ_d / h^(d+1) · f'(q) · (x_i − x_j) / r`.
 
-use crate::force::{ForceModel, ForceSpec};
-use glam::{DVec2, DVec3};
 use std::fmt::Debug;
 
 /// A smoothing kernel shape. Implementations are small `Copy` values: the pair loop is
@@ -110,24 +108,4 @@ impl<K: Kernel> DynKernel for K {
     fn normalisation_dyn(&self, dim: usize) -> f64 {
         self.normalisation(dim)
     }
-}
-
-/// A kernel named in a scene file (`[kernel] type = "WendlandC2"`).
-///
-/// The two `force_model_*` methods turn the run-time choice into a monomorphised pair loop;
-/// an implementation is always `spec.build(*self)`:
-///
-/// ```ignore
-/// #[typetag::serde(name = "MyKernel")]
-/// impl KernelPlugin for MyKernel {
-///     fn force_model_2d(&self, spec: &ForceSpec) -> Box<dyn ForceModel<DVec2>> { spec.build(*self) }
-///     fn force_model_3d(&self, spec: &ForceSpec) -> Box<dyn ForceModel<DVec3>> { spec.build(*self) }
-/// }
-/// ```
-#[typetag::serde(tag = "type")]
-pub trait KernelPlugin: DynKernel {
-    /// The 2D interaction pass with this kernel.
-    fn force_model_2d(&self, spec: &ForceSpec) -> Box<dyn ForceModel<DVec2>>;
-    /// The 3D interaction pass with this kernel.
-    fn force_model_3d(&self, spec: &ForceSpec) -> Box<dyn ForceModel<DVec3>>;
 }

@@ -5,8 +5,8 @@
 //! time-step control, scenes and their validation, the simulation loop, gauges and output.
 //!
 //! Physics comes in plugins behind traits:
-//! - [`kernel::Kernel`] (static in the pair loop) and [`kernel::KernelPlugin`] (its name in a
-//!   scene file),
+//! - [`kernel::Kernel`] (static in the pair loop) and [`plugin::KernelPlugin`] (its name in a
+//!   scene file, registered with [`kernel_plugin!`]),
 //! - [`eos::EquationOfState`] (evaluated once per particle, batched),
 //! - [`integrator::Integrator`],
 //! - [`wall::WallPlugin`] / [`wall::WallModel`],
@@ -30,6 +30,7 @@ pub mod output;
 pub mod pair_terms;
 pub mod parallel;
 pub mod particles;
+pub mod plugin;
 pub mod run;
 pub mod scene;
 pub mod simulation;

@@ -1,5 +1,6 @@
-//! Reusable checks for plugin authors: kernel normalisation, lattice moments and gradient
-//! consistency. Ressac's own kernel tests use them; a user's kernel should pass them too.
+//! Reusable checks for plugin authors: kernel normalisation, lattice moments, gradient
+//! consistency, and [`OscillatorSystem`], an ODE system with a known solution for
+//! integrators. Ressac's own tests use them; a user's plugins should pass them too.
 //!
 //! ```
 //! use ressac_core::kernel::Kernel;
@@ -20,6 +21,8 @@
 //! assert!(gradient_consistency(&Gaussian) < 1e-6);
 //! ```
 
+use crate::error::RunError;
+use crate::integrator::{Integrator, OdeState, OdeSystem};
 use crate::kernel::DynKernel;
 use std::f64::consts::PI;
 
@@ -127,4 +130,120 @@ pub fn gradient_consistency(kernel: &dyn DynKernel) -> f64 {
         scale = scale.max(exact.abs());
     }
     worst / scale.max(1e-300)
+}
+
+/// A small ODE system with a known solution, for integrator tests (Ressac's and a user's):
+/// per velocity slot `i` a spring `v̇_i = −ω_i² x_i` (ω = 0: none); per density slot `k` an
+/// acoustic pair with the velocity slot `sound_slot[k]`, `v̇ += κ_k (1 − ρ_k)`,
+/// `ρ̇_k = κ_k v − λ_k (ρ_k − 1)` (the linearised continuity and momentum equations of a
+/// sound wave, with an optional decay rate λ). It counts its evaluations.
+#[derive(Clone, Debug, Default)]
+pub struct OscillatorSystem {
+    /// Positions, one value per velocity slot.
+    pub position: Vec<f64>,
+    /// Velocities.
+    pub velocity: Vec<f64>,
+    /// Densities.
+    pub density: Vec<f64>,
+    /// Accelerations of the last evaluation.
+    pub acceleration: Vec<f64>,
+    /// Density rates of the last evaluation.
+    pub density_rate: Vec<f64>,
+    /// Spring frequency ω of each velocity slot.
+    pub spring: Vec<f64>,
+    /// Coupling κ of each density slot with its velocity slot.
+    pub sound: Vec<f64>,
+    /// The velocity slot each density slot is coupled to.
+    pub sound_slot: Vec<usize>,
+    /// Decay rate λ of each density slot.
+    pub decay: Vec<f64>,
+    /// Whether the derivatives belong to the current state.
+    pub current: bool,
+    /// Evaluations so far.
+    pub evaluations: usize,
+}
+
+impl OscillatorSystem {
+    /// Springs of frequencies `spring` started at `position` and `velocity`, and no density.
+    pub fn springs(spring: &[f64], position: &[f64], velocity: &[f64]) -> Self {
+        let n = spring.len();
+        Self {
+            position: position.to_vec(),
+            velocity: velocity.to_vec(),
+            acceleration: vec![0.0; n],
+            spring: spring.to_vec(),
+            ..Self::default()
+        }
+    }
+
+    /// Adds a density slot started at `density`, coupled to velocity slot `slot` by κ and
+    /// decaying at λ.
+    pub fn with_density(mut self, density: f64, slot: usize, kappa: f64, lambda: f64) -> Self {
+        self.density.push(density);
+        self.density_rate.push(0.0);
+        self.sound.push(kappa);
+        self.sound_slot.push(slot);
+        self.decay.push(lambda);
+        self
+    }
+
+    /// `½ (v_i² + ω_i² x_i²)`.
+    pub fn spring_energy(&self, i: usize) -> f64 {
+        0.5 * (self.velocity[i].powi(2) + (self.spring[i] * self.position[i]).powi(2))
+    }
+
+    /// `½ (v² + (ρ_k − 1)²)` of density slot k and its velocity slot.
+    pub fn sound_energy(&self, k: usize) -> f64 {
+        0.5 * (self.velocity[self.sound_slot[k]].powi(2) + (self.density[k] - 1.0).powi(2))
+    }
+
+    /// Reorders the slots as a sort by cell would (one velocity and one density slot per
+    /// particle, each density slot coupled to its own particle), and tells the integrator.
+    pub fn permute(&mut self, order: &[u32], integrator: &mut dyn Integrator) {
+        for field in [
+            &mut self.position,
+            &mut self.velocity,
+            &mut self.density,
+            &mut self.acceleration,
+            &mut self.density_rate,
+            &mut self.spring,
+            &mut self.sound,
+            &mut self.decay,
+        ] {
+            let old = field.clone();
+            for (k, &from) in order.iter().enumerate() {
+                field[k] = old[from as usize];
+            }
+        }
+        integrator.reorder(0, order, 1);
+    }
+}
+
+impl OdeSystem for OscillatorSystem {
+    fn state(&mut self) -> OdeState<'_> {
+        OdeState {
+            position: &mut self.position,
+            velocity: &mut self.velocity,
+            density: &mut self.density,
+            acceleration: &self.acceleration,
+            density_rate: &self.density_rate,
+        }
+    }
+    fn evaluate(&mut self, _t: f64) -> Result<(), RunError> {
+        for (i, a) in self.acceleration.iter_mut().enumerate() {
+            *a = -self.spring[i] * self.spring[i] * self.position[i];
+        }
+        for k in 0..self.density.len() {
+            let slot = self.sound_slot[k];
+            let excess = self.density[k] - 1.0;
+            self.acceleration[slot] -= self.sound[k] * excess;
+            self.density_rate[k] = self.sound[k] * self.velocity[slot] - self.decay[k] * excess;
+        }
+        self.current = true;
+        self.evaluations += 1;
+        Ok(())
+    }
+    fn derivatives_current(&self) -> bool {
+        self.current
+    }
 }

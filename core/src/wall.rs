@@ -72,6 +72,10 @@ pub struct WallForces<'a, V: Vector> {
 
 /// A wall model at run time.
 pub trait WallModel<V: Vector>: Send + Sync {
+    /// Checks the model's parameters when the scene is built; the error names the field.
+    fn validate(&self) -> Result<(), SceneError> {
+        Ok(())
+    }
     /// Whether boundary particles take part in the sums of fluid particles.
     fn boundary_in_sums(&self) -> bool {
         true

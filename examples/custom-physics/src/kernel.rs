@@ -5,9 +5,7 @@
 //! inverse of `∫ f(|x|) dᵈx` over the ball of radius `c`, so `∫ W dV = 1` holds for the
 //! truncated shape (not only for the infinite Gaussian).
 
-use ressac_core::force::{ForceModel, ForceSpec};
-use ressac_core::kernel::{Kernel, KernelPlugin};
-use ressac_core::{DVec2, DVec3};
+use ressac_core::kernel::Kernel;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -98,15 +96,7 @@ impl Kernel for TruncatedGaussian {
     }
 }
 
-#[typetag::serde(name = "TruncatedGaussian")]
-impl KernelPlugin for TruncatedGaussian {
-    fn force_model_2d(&self, spec: &ForceSpec) -> Box<dyn ForceModel<DVec2>> {
-        spec.build(*self)
-    }
-    fn force_model_3d(&self, spec: &ForceSpec) -> Box<dyn ForceModel<DVec3>> {
-        spec.build(*self)
-    }
-}
+ressac_core::kernel_plugin!(TruncatedGaussian, "TruncatedGaussian");
 
 /// The error function, from the series `erf x = 2/√π e^(−x²) Σ 2ⁿ x^(2n+1) / (2n+1)!!`
 /// (all terms positive: no cancellation), to about 1e-15 for `0 ≤ x ≤ 6`.

@@ -12,9 +12,9 @@
 
 use rayon::prelude::*;
 use ressac_core::force::{ExtraPairPass, PassInput, PassOutput};
-use ressac_core::kernel::KernelPlugin;
 use ressac_core::neighbours::ParticleSet;
 use ressac_core::pair_terms::ViscosityChoice;
+use ressac_core::plugin::KernelPlugin;
 use ressac_core::scene::clone_via_json;
 use ressac_core::{DVec2, DVec3, Scene, SceneError, Simulation, Vector};
 use serde::{Deserialize, Serialize};

@@ -3,8 +3,8 @@
 //! `a_i += D ((r0/r)^p1 − (r0/r)^p2) (x_i − x_j) / r²`.
 
 use ressac_core::neighbours::ParticleSet;
-use ressac_core::wall::{WallForces, WallModel, WallPlugin};
-use ressac_core::{DVec2, DVec3, SceneError, Vector};
+use ressac_core::wall::{WallForces, WallModel};
+use ressac_core::{SceneError, Vector};
 use serde::{Deserialize, Serialize};
 
 fn default_p1() -> f64 {
@@ -77,6 +77,9 @@ impl LennardJones {
 }
 
 impl<V: Vector> WallModel<V> for LennardJones {
+    fn validate(&self) -> Result<(), SceneError> {
+        self.check()
+    }
     fn boundary_in_sums(&self) -> bool {
         false
     }
@@ -111,14 +114,4 @@ impl<V: Vector> WallModel<V> for LennardJones {
     }
 }
 
-#[typetag::serde(name = "LennardJones")]
-impl WallPlugin for LennardJones {
-    fn build_2d(&self) -> Result<Box<dyn WallModel<DVec2>>, SceneError> {
-        self.check()?;
-        Ok(Box::new(self.clone()))
-    }
-    fn build_3d(&self) -> Result<Box<dyn WallModel<DVec3>>, SceneError> {
-        self.check()?;
-        Ok(Box::new(self.clone()))
-    }
-}
+ressac_core::wall_plugin!(LennardJones, "LennardJones");

@@ -1,0 +1,157 @@
+//! A motion tabulated in a CSV file (`t,x` or `t,x,y`), interpolated linearly.
+
+use ressac_core::motion::Motion;
+use serde::{Deserialize, Serialize};
+
+/// A displacement `X(t)` tabulated in a CSV file with a header and columns `t,x` (or
+/// `t,x,y`), interpolated linearly; velocity and acceleration by central differences of the
+/// table. Zero before the first and after the last row's values are held.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(try_from = "TabulatedFile", into = "TabulatedFile")]
+pub struct Tabulated {
+    file: String,
+    times: Vec<f64>,
+    values: Vec<[f64; 3]>,
+}
+
+/// The scene form of [`Tabulated`]: the path of its CSV file.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TabulatedFile {
+    /// CSV path (relative to the working directory).
+    pub file: String,
+}
+
+impl From<Tabulated> for TabulatedFile {
+    fn from(t: Tabulated) -> Self {
+        TabulatedFile { file: t.file }
+    }
+}
+
+impl TryFrom<TabulatedFile> for Tabulated {
+    type Error = String;
+    fn try_from(spec: TabulatedFile) -> Result<Self, String> {
+        let text = std::fs::read_to_string(&spec.file)
+            .map_err(|e| format!("tank.motion.file = \"{}\": {e}", spec.file))?;
+        let mut times = Vec::new();
+        let mut values = Vec::new();
+        for (n, line) in text.lines().enumerate().skip(1) {
+            if line.trim().is_empty() || line.starts_with('#') {
+                continue;
+            }
+            let fields: Result<Vec<f64>, _> =
+                line.split(',').map(|f| f.trim().parse::<f64>()).collect();
+            let fields = fields.map_err(|_| {
+                format!(
+                    "tank.motion.file = \"{}\" line {}: not numbers: {line}",
+                    spec.file,
+                    n + 1
+                )
+            })?;
+            if fields.len() < 2 || fields.iter().any(|v| !v.is_finite()) {
+                return Err(format!(
+                    "tank.motion.file = \"{}\" line {}: need t,x[,y] finite values",
+                    spec.file,
+                    n + 1
+                ));
+            }
+            if let Some(&last) = times.last() {
+                if fields[0] <= last {
+                    return Err(format!(
+                        "tank.motion.file = \"{}\" line {}: times must increase",
+                        spec.file,
+                        n + 1
+                    ));
+                }
+            }
+            times.push(fields[0]);
+            let mut v = [0.0; 3];
+            for (axis, value) in fields[1..].iter().take(3).enumerate() {
+                v[axis] = *value;
+            }
+            values.push(v);
+        }
+        if times.len() < 3 {
+            return Err(format!(
+                "tank.motion.file = \"{}\": needs at least 3 rows",
+                spec.file
+            ));
+        }
+        Ok(Tabulated {
+            file: spec.file,
+            times,
+            values,
+        })
+    }
+}
+
+impl Tabulated {
+    fn interpolate(&self, t: f64, series: impl Fn(usize) -> [f64; 3]) -> [f64; 3] {
+        let n = self.times.len();
+        if t <= self.times[0] {
+            return series(0);
+        }
+        if t >= self.times[n - 1] {
+            return series(n - 1);
+        }
+        let k = self.times.partition_point(|&x| x <= t) - 1;
+        let s = (t - self.times[k]) / (self.times[k + 1] - self.times[k]);
+        let (a, b) = (series(k), series(k + 1));
+        std::array::from_fn(|i| a[i] + s * (b[i] - a[i]))
+    }
+    fn derivative(&self, k: usize, of: &dyn Fn(usize) -> [f64; 3]) -> [f64; 3] {
+        let n = self.times.len();
+        let (lo, hi) = (k.saturating_sub(1), (k + 1).min(n - 1));
+        let dt = self.times[hi] - self.times[lo];
+        let (a, b) = (of(lo), of(hi));
+        std::array::from_fn(|i| (b[i] - a[i]) / dt)
+    }
+}
+
+#[typetag::serde(name = "Tabulated")]
+impl Motion for Tabulated {
+    fn displacement(&self, t: f64) -> [f64; 3] {
+        self.interpolate(t, |k| self.values[k])
+    }
+    fn velocity(&self, t: f64) -> [f64; 3] {
+        let x = |k: usize| self.values[k];
+        self.interpolate(t, |k| self.derivative(k, &x))
+    }
+    fn acceleration(&self, t: f64) -> [f64; 3] {
+        let x = |k: usize| self.values[k];
+        let v = |k: usize| self.derivative(k, &x);
+        self.interpolate(t, |k| self.derivative(k, &v))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn tabulated_motion_reproduces_a_sampled_sine() {
+        let path = std::env::temp_dir().join(format!("ressac-tab-{}.csv", std::process::id()));
+        let mut text = String::from("t,x\n");
+        for k in 0..=2000 {
+            let t = k as f64 * 1e-3;
+            text.push_str(&format!("{t},{}\n", 0.01 * (2.0 * PI * t).sin()));
+        }
+        std::fs::write(&path, text).unwrap();
+        let m: Tabulated = TabulatedFile {
+            file: path.display().to_string(),
+        }
+        .try_into()
+        .unwrap();
+        let t = 0.3217;
+        assert!((m.displacement(t)[0] - 0.01 * (2.0 * PI * t).sin()).abs() < 1e-6);
+        assert!((m.velocity(t)[0] - 0.02 * PI * (2.0 * PI * t).cos()).abs() < 1e-4);
+        assert!((m.acceleration(t)[0] + 0.04 * PI * PI * (2.0 * PI * t).sin()).abs() < 1e-2);
+        let missing: Result<Tabulated, _> = TabulatedFile {
+            file: "/nonexistent.csv".into(),
+        }
+        .try_into();
+        assert!(missing.unwrap_err().contains("/nonexistent.csv"));
+        std::fs::remove_file(&path).unwrap();
+    }
+}

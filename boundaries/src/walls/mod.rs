@@ -1,0 +1,5 @@
+//! Wall models: how wall particles act on the fluid.
+
+pub mod dynamic_boundary;
+pub mod generalised_wall;
+pub mod repulsive_wall;
