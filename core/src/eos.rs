@@ -19,7 +19,7 @@ pub struct EosReference {
 
 /// An equation of state `p(ρ)` named in a scene file (`[eos] type = "Tait"`).
 #[typetag::serde(tag = "type")]
-pub trait EquationOfState: Debug + Send + Sync {
+pub trait EquationOfState: EosClone + Debug + Send + Sync {
     /// Calibrates the law against the reference state; called once before a run.
     /// Returns an error naming the offending parameter when the law cannot be built.
     fn calibrate(&mut self, reference: EosReference) -> Result<(), SceneError>;
@@ -39,5 +39,18 @@ pub trait EquationOfState: Debug + Send + Sync {
             *p = self.pressure(*r);
             *c = self.sound_speed(*r);
         }
+    }
+}
+
+/// A copy of an equation of state behind its trait (a run's own copy of the scene's
+/// calibrated law). Every `Clone` equation of state has it.
+pub trait EosClone {
+    /// A boxed copy, calibration included.
+    fn clone_box(&self) -> Box<dyn EquationOfState>;
+}
+
+impl<T: EquationOfState + Clone + 'static> EosClone for T {
+    fn clone_box(&self) -> Box<dyn EquationOfState> {
+        Box::new(self.clone())
     }
 }

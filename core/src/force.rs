@@ -147,6 +147,24 @@ pub struct ForceSpec {
 }
 
 impl ForceSpec {
+    /// The spec of a scene's resolved parameters and pair terms.
+    pub fn new(
+        resolved: &crate::scene::ResolvedParameters,
+        viscosity: ViscosityChoice,
+        diffusion: DiffusionChoice,
+    ) -> Self {
+        Self {
+            dimension: resolved.dimension,
+            smoothing_length: resolved.smoothing_length,
+            reference_density: resolved.density,
+            reference_sound_speed: resolved.sound_speed,
+            kinematic_viscosity: resolved.kinematic_viscosity,
+            gravity: resolved.gravity.clone(),
+            viscosity,
+            diffusion,
+        }
+    }
+
     /// The monomorphised pass for `kernel` with this spec's pair terms.
     pub fn build<K: Kernel, V: Vector>(&self, kernel: K) -> Box<dyn ForceModel<V>> {
         assert_eq!(self.dimension, V::DIM, "ForceSpec dimension");
@@ -457,21 +475,40 @@ pub trait ExtraPairPass<V: Vector>: Send + Sync {
     fn name(&self) -> String;
     /// Adds to dv/dt and dρ/dt of fluid particles.
     fn add(&self, input: &PassInput<V>, support_radius: f64, output: &mut PassOutput<V>);
+    /// The kinematic viscosity ν of a viscous pass, for the time-step criterion
+    /// `dt ≤ 0.125 h² / ν` (default 0: the pass does not limit the step).
+    fn time_step_viscosity(&self) -> f64 {
+        0.0
+    }
+}
+
+/// What a pair pass may read when it is built: the interaction-pass parameters, the scene's
+/// kernel and whether the wall model puts wall particles in the SPH sums.
+pub struct PairPassContext<'a> {
+    /// The interaction-pass parameters (h, ρ0, c0, ν, g, the built-in pair terms).
+    pub spec: &'a ForceSpec,
+    /// The scene's kernel (dimension-erased: a pass built at run time cannot be
+    /// monomorphised over it).
+    pub kernel: &'a (dyn crate::plugin::KernelPlugin + 'static),
+    /// Whether wall particles take part in the SPH sums of fluid particles.
+    pub boundary_in_sums: bool,
 }
 
 /// An extra pair pass named in a scene file (`[[pair_passes]] type = "..."`). It is built
-/// with the scene's interaction-pass parameters and attached before the first evaluation.
+/// with the scene's parameters and runs after the fused interaction pass in every
+/// evaluation, the first included; a viscous pass reports its ν through
+/// [`ExtraPairPass::time_step_viscosity`] so the time step respects it.
 #[typetag::serde(tag = "type")]
 pub trait PairPassPlugin: std::fmt::Debug + Send + Sync {
     /// The 2D pass; an error here stops the run before any computation.
     fn build_2d(
         &self,
-        spec: &ForceSpec,
+        context: &PairPassContext,
     ) -> Result<Box<dyn ExtraPairPass<glam::DVec2>>, crate::SceneError>;
     /// The 3D pass.
     fn build_3d(
         &self,
-        _spec: &ForceSpec,
+        _context: &PairPassContext,
     ) -> Result<Box<dyn ExtraPairPass<glam::DVec3>>, crate::SceneError> {
         Err(crate::SceneError::Plugin {
             plugin: format!("{self:?}"),

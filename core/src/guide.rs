@@ -16,10 +16,10 @@
 //! | equation of state | [`EquationOfState`] | `[eos] type = ".."` | once per particle per evaluation, batched |
 //! | time integration | [`Integrator`] | `[integrator] type = ".."` | once per step |
 //! | walls | [`WallModel`], registered with [`wall_plugin!`](crate::wall_plugin) | `[wall] type = ".."` | before and after the interaction pass |
-//! | measurements | [`GaugePlugin`] → [`Gauge`] | `[[gauges]] type = ".."` | every `run.gauge_interval` |
+//! | measurements | [`Gauge`], registered with [`gauge_plugin!`](crate::gauge_plugin) | `[[gauges]] type = ".."` | every `run.gauge_interval` |
 //! | tank motion | [`Motion`] | `[tank.motion] type = ".."` | every evaluation |
 //! | viscosity, density diffusion | [`ViscosityTerm`], [`DiffusionTerm`] | `[viscosity]`, `[density_diffusion]` | inlined in the pair loop |
-//! | any other pair physics | [`ExtraPairPass`] | none yet (attach in Rust) | after the interaction pass |
+//! | any other pair physics | [`ExtraPairPass`] + [`PairPassPlugin`] | `[[pair_passes]] type = ".."` | after the interaction pass |
 //!
 //! The built-in viscosity and density-diffusion terms are a closed set ([`ViscosityChoice`],
 //! [`DiffusionChoice`]): the interaction pass is monomorphised over them and the kernel, so a
@@ -118,14 +118,14 @@
 //! ## A complete example
 //!
 //! A kernel, an equation of state, an integrator, a wall model and a gauge, registered and
-//! named in a scene, then an extra pair pass attached after the build and a few steps run.
+//! and a pair pass, registered and named in a scene, then the scene run.
 //! The same code in a crate of its own works unchanged (add `serde` and `typetag` to its
 //! dependencies).
 //!
 //! ```
 //! use ressac_core::eos::{EosReference, EquationOfState};
-//! use ressac_core::force::{ExtraPairPass, ForceModel, ForceSpec, PassInput, PassOutput};
-//! use ressac_core::gauges::{Gauge, GaugePlugin, GaugeView};
+//! use ressac_core::force::{ExtraPairPass, PairPassContext, PairPassPlugin, PassInput, PassOutput};
+//! use ressac_core::gauges::{Gauge, GaugeView};
 //! use ressac_core::integrator::{Integrator, OdeSystem};
 //! use ressac_core::kernel::Kernel;
 //! use ressac_core::neighbours::ParticleSet;
@@ -216,12 +216,7 @@
 //!         p.density[..p.fluid_count].iter().cloned().reduce(f64::max)
 //!     }
 //! }
-//! #[typetag::serde(name = "MaxDensity")]
-//! impl GaugePlugin for MaxDensity {
-//!     fn column(&self) -> &str { &self.name }
-//!     fn build_2d(&self) -> Box<dyn Gauge<DVec2>> { Box::new(self.clone()) }
-//!     fn build_3d(&self) -> Box<dyn Gauge<DVec3>> { Box::new(self.clone()) }
-//! }
+//! ressac_core::gauge_plugin!(MaxDensity, "MaxDensity");
 //!
 //! // A pair pass: a drag towards the mean velocity of the neighbours (a crude viscosity),
 //! // dv_i/dt += −k Σ_j (m_j/ρ_j) W_ij (v_i − v_j).
@@ -242,6 +237,15 @@
 //!             );
 //!             output.acceleration[i] += sum * (-self.k); // add, never overwrite
 //!         }
+//!     }
+//! }
+//! // Its scene entry, `[[pair_passes]] type = "Drag"`, built with the scene's parameters.
+//! #[derive(Clone, Debug, Serialize, Deserialize)]
+//! struct DragEntry { k: f64 }
+//! #[typetag::serde(name = "Drag")]
+//! impl PairPassPlugin for DragEntry {
+//!     fn build_2d(&self, c: &PairPassContext) -> Result<Box<dyn ExtraPairPass<DVec2>>, SceneError> {
+//!         Ok(Box::new(Drag { k: self.k, kernel: Bell, h: c.spec.smoothing_length }))
 //!     }
 //! }
 //!
@@ -282,6 +286,9 @@
 //!     [[gauges]]
 //!     type = "MaxDensity"
 //!     name = "rho_max"
+//!     [[pair_passes]]
+//!     type = "Drag"
+//!     k = 50.0
 //! "#;
 //! let scene = Scene::from_toml(text, &[]).expect("scene");
 //!
@@ -302,12 +309,9 @@
 //! assert!(rho_max > 1005.0 && rho_max < 1015.0, "{rho_max}");
 //! std::fs::remove_dir_all(&dir).ok();
 //!
-//! // With an extra pass: build, attach, evaluate again (the build evaluated the initial
-//! // derivatives without it), then advance.
+//! // Or drive the loop in Rust: build, then advance.
 //! let mut sim = scene.build_2d().expect("build");
 //! assert!(sim.system.force.describe().contains("Bell"));
-//! sim.system.extra_passes.push(Box::new(Drag { k: 50.0, kernel: Bell, h: scene.smoothing_length() }));
-//! sim.system.evaluate(sim.time).expect("initial evaluation");
 //! while sim.time < scene.run.end_time - 1e-12 {
 //!     sim.advance(scene.run.end_time).expect("step");
 //! }
@@ -316,6 +320,7 @@
 //! sim.system.evaluate(sim.time).unwrap();
 //! let with = sim.system.particles.acceleration.clone();
 //! let passes = std::mem::take(&mut sim.system.extra_passes);
+//! assert_eq!(passes.len(), 1);
 //! sim.system.evaluate(sim.time).unwrap();
 //! let p = &sim.system.particles;
 //! let largest = (0..p.fluid_count)
@@ -325,14 +330,12 @@
 //! sim.system.extra_passes = passes;
 //! ```
 //!
-//! A scene file has no section that names extra pair passes yet, and
-//! [`run_scene`](crate::run::run_scene) builds its simulation internally: attach passes in
-//! Rust as above and drive the loop with [`Simulation::advance`]. `ressac-custom-physics`
-//! shows how a crate reads its own `[[pair_passes]]` array (its own typetag trait) from the
-//! scene text before handing the rest to [`Scene::from_document`]. Note that the force
-//! time-step criterion only sees the accelerations of the interaction pass, not those added
-//! by extra passes or [`WallModel::add_forces`], and the viscous criterion only the built-in
-//! laminar viscosity ([`SimParameters::viscous_time_step_viscosity`] may be raised by hand).
+//! A pair pass runs in every evaluation, the first included. Note that the force time-step
+//! criterion only sees the accelerations of the interaction pass, not those added by extra
+//! passes or [`WallModel::add_forces`]; a viscous pass reports its ν through
+//! [`ExtraPairPass::time_step_viscosity`] so that the viscous criterion `dt ≤ 0.125 h² / ν`
+//! covers it. [`run_built`](crate::run::run_built) runs a simulation built (or changed) in
+//! Rust exactly as [`run_scene`](crate::run::run_scene) runs a scene.
 //!
 //! ## Testing a plugin
 //!
@@ -374,10 +377,10 @@
 //! `sound_speed² = dp/dρ` by a finite difference. For a wall model, an equation of state or a
 //! pair pass, the hydrostatic check is the one that matters: still water in a tank must keep
 //! its floor pressure at `ρ g h` and stay still. Write the scene with your plugin in it (as
-//! `examples/tests/common/mod.rs` does with `still_water_2d`), run it for about a second with
+//! `examples/ressac/tests/common/mod.rs` does with `still_water_2d`), run it for about a second with
 //! [`run_scene`](crate::run::run_scene) (gauges land in `gauges.csv`), and compare the mean of
 //! a `PressureProbe` at the floor over the last part of the run with `ρ g h`
-//! (`examples/tests/physics.rs`: within 5 % at 15 particles across the depth). Make the test
+//! (`examples/ressac/tests/physics.rs`: within 5 % at 15 particles across the depth). Make the test
 //! able to fail: run it once with a deliberately wrong plugin (a kernel with the wrong
 //! normalisation, a wall with no force) and see it fail. Run physics tests with
 //! `cargo test --release`.
@@ -427,6 +430,8 @@
 //! [`ViscosityChoice`]: crate::pair_terms::ViscosityChoice
 //! [`DiffusionChoice`]: crate::pair_terms::DiffusionChoice
 //! [`ExtraPairPass`]: crate::force::ExtraPairPass
+//! [`ExtraPairPass::time_step_viscosity`]: crate::force::ExtraPairPass::time_step_viscosity
+//! [`PairPassPlugin`]: crate::force::PairPassPlugin
 //! [`ExtraPairPass::add`]: crate::force::ExtraPairPass::add
 //! [`PassInput`]: crate::force::PassInput
 //! [`PassOutput`]: crate::force::PassOutput
@@ -435,7 +440,6 @@
 //! [`SceneError`]: crate::SceneError
 //! [`Scene::from_document`]: crate::scene::Scene::from_document
 //! [`Simulation::advance`]: crate::simulation::Simulation::advance
-//! [`SimParameters::viscous_time_step_viscosity`]: crate::simulation::SimParameters::viscous_time_step_viscosity
-//! [`radial_integral`]: crate::testing::radial_integral
+//! //! [`radial_integral`]: crate::testing::radial_integral
 //! [`lattice_moments`]: crate::testing::lattice_moments
 //! [`gradient_consistency`]: crate::testing::gradient_consistency

@@ -36,7 +36,7 @@ pub trait OdeSystem {
 
 /// A time integrator named in a scene file (`[integrator] type = "Symplectic"`).
 #[typetag::serde(tag = "type")]
-pub trait Integrator: Debug + Send + Sync {
+pub trait Integrator: IntegratorClone + Debug + Send + Sync {
     /// Right-hand-side evaluations per step.
     fn evaluations_per_step(&self) -> usize;
     /// Formal order of accuracy in dt.
@@ -105,4 +105,17 @@ fn gather_blocks<const S: usize>(buffer: &mut [f64], block: &[f64], order: &[u32
     let (source, _) = block.as_chunks::<S>();
     let (target, _) = buffer.as_chunks_mut::<S>();
     crate::particles::gather(target, source, order);
+}
+
+/// A copy of an integrator behind its trait (a run's own copy of the scene's integrator).
+/// Every `Clone` integrator has it.
+pub trait IntegratorClone {
+    /// A boxed copy.
+    fn clone_box(&self) -> Box<dyn Integrator>;
+}
+
+impl<T: Integrator + Clone + 'static> IntegratorClone for T {
+    fn clone_box(&self) -> Box<dyn Integrator> {
+        Box::new(self.clone())
+    }
 }

@@ -34,9 +34,11 @@ pub mod plugin;
 pub mod run;
 pub mod scene;
 pub mod simulation;
+pub mod summary;
 pub mod testing;
 pub mod vector;
 pub mod wall;
+pub mod watchdogs;
 
 pub use error::{Error, RunError, SceneError};
 pub use glam::{DVec2, DVec3};

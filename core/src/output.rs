@@ -3,6 +3,7 @@
 
 use crate::error::Error;
 use crate::particles::Particles;
+use crate::summary::Summary;
 use crate::vector::Vector;
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -77,10 +78,11 @@ impl RunFolder {
         std::fs::write(&path, text).map_err(|e| Error::io(&path, e))
     }
 
-    /// Writes `summary.json`.
-    pub fn summary(&self, summary: &serde_json::Value) -> Result<(), Error> {
+    /// Writes `summary.json` (keys in alphabetical order, through a JSON value).
+    pub fn summary(&self, summary: &Summary) -> Result<(), Error> {
         let path = self.dir.join("summary.json");
-        let text = serde_json::to_string_pretty(summary).expect("summary serialises");
+        let value = serde_json::to_value(summary).expect("summary serialises");
+        let text = serde_json::to_string_pretty(&value).expect("summary serialises");
         std::fs::write(&path, text).map_err(|e| Error::io(&path, e))
     }
 

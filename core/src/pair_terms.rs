@@ -172,3 +172,36 @@ pub enum DiffusionChoice {
         delta: f64,
     },
 }
+
+impl ViscosityChoice {
+    /// Checks α and β.
+    pub fn validate(&self) -> Result<(), crate::SceneError> {
+        if let ViscosityChoice::Artificial { alpha, beta } = *self {
+            crate::scene::check_non_negative("viscosity.alpha", alpha)?;
+            crate::scene::check_non_negative("viscosity.beta", beta)?;
+        }
+        Ok(())
+    }
+
+    /// The kinematic viscosity that limits the time step (`dt ≤ 0.125 h² / ν`): the fluid's
+    /// `nu` for the laminar term, none for the artificial viscosity, whose limit is part of
+    /// the CFL criterion through the sound speed.
+    pub fn time_step_viscosity(&self, nu: f64) -> f64 {
+        match self {
+            ViscosityChoice::Laminar => nu,
+            _ => 0.0,
+        }
+    }
+}
+
+impl DiffusionChoice {
+    /// Checks δ.
+    pub fn validate(&self) -> Result<(), crate::SceneError> {
+        match *self {
+            DiffusionChoice::MolteniColagrossi { delta } | DiffusionChoice::Fourtakas { delta } => {
+                crate::scene::check_non_negative("density_diffusion.delta", delta)
+            }
+            DiffusionChoice::None => Ok(()),
+        }
+    }
+}

@@ -1,5 +1,10 @@
 //! Running a scene into a run folder: the time loop with gauges, profiles and VTK output at
 //! their times, the watchdogs' diagnosis on failure, and `summary.json`.
+//!
+//! [`run_scene`] builds the simulation of a scene and runs it; [`run_built`] runs one the
+//! caller built (with extra passes attached, say) and gives it back. Both write the same run
+//! folder and call a hook on the [`Summary`] before `summary.json` is written, so a caller
+//! adds what it computes from `gauges.csv` (its `errors`) and the file is written once.
 
 use crate::error::{Error, RunError};
 use crate::gauges::{free_surface_points, Gauge, GaugeView};
@@ -7,10 +12,11 @@ use crate::output::{write_vtp, RunFolder};
 use crate::parallel::with_busy_workers;
 use crate::scene::Scene;
 use crate::simulation::Simulation;
+use crate::summary::Summary;
 use crate::vector::Vector;
-use serde_json::json;
+use std::any::Any;
 use std::path::Path;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 /// Progress callback arguments.
 #[derive(Clone, Copy, Debug)]
@@ -27,7 +33,7 @@ pub struct Progress {
 #[derive(Debug)]
 pub struct RunOutcome {
     /// The content of `summary.json`.
-    pub summary: serde_json::Value,
+    pub summary: Summary,
     /// The error that stopped the run, if any.
     pub failure: Option<RunError>,
 }
@@ -40,28 +46,85 @@ pub fn run_scene(
     out: &Path,
     progress: &mut (dyn FnMut(Progress) + Send),
 ) -> Result<RunOutcome, Error> {
+    run_scene_with_summary_hook(scene, out, progress, &mut |_, _| {})
+}
+
+/// [`run_scene`], calling `complete_summary(summary, out)` once the run has ended (also when
+/// it stopped), after `gauges.csv` is flushed and before `summary.json` is written.
+pub fn run_scene_with_summary_hook(
+    scene: &Scene,
+    out: &Path,
+    progress: &mut (dyn FnMut(Progress) + Send),
+    complete_summary: &mut (dyn FnMut(&mut Summary, &Path) + Send),
+) -> Result<RunOutcome, Error> {
+    with_run_threads(scene, out, |threads| {
+        let build_start = Instant::now();
+        let run = |build_time| RunContext {
+            scene,
+            out,
+            threads,
+            build_time,
+        };
+        if scene.dimension == 2 {
+            let sim = scene.build_2d()?;
+            let context = run(build_start.elapsed());
+            drive(&context, sim, progress, complete_summary).map(|(outcome, _)| outcome)
+        } else {
+            let sim = scene.build_3d()?;
+            let context = run(build_start.elapsed());
+            drive(&context, sim, progress, complete_summary).map(|(outcome, _)| outcome)
+        }
+    })
+}
+
+/// Runs a simulation built by the caller from `scene` (for example with extra pair passes
+/// attached) exactly as [`run_scene_with_summary_hook`] runs the one it builds: the same
+/// worker threads, the gauges of `scene.gauges`, the same run folder. Gives the simulation
+/// back at its end (or where it stopped); `build_time_s` of the summary is 0.
+pub fn run_built<V: Vector>(
+    scene: &Scene,
+    sim: Simulation<V>,
+    out: &Path,
+    progress: &mut (dyn FnMut(Progress) + Send),
+    complete_summary: &mut (dyn FnMut(&mut Summary, &Path) + Send),
+) -> Result<(RunOutcome, Simulation<V>), Error> {
+    with_run_threads(scene, out, |threads| {
+        let context = RunContext {
+            scene,
+            out,
+            threads,
+            build_time: Duration::ZERO,
+        };
+        drive(&context, sim, progress, complete_summary)
+    })
+}
+
+/// Runs `work` on a pool of `run.threads` workers (all cores by default), busy between
+/// parallel sections when `run.busy_workers` is set.
+fn with_run_threads<R: Send>(
+    scene: &Scene,
+    out: &Path,
+    work: impl FnOnce(usize) -> Result<R, Error> + Send,
+) -> Result<R, Error> {
     let threads = scene.run.threads.unwrap_or_else(rayon::current_num_threads);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .map_err(|e| Error::io(out, e))?;
-    pool.install(|| {
-        with_busy_workers(scene.run.busy_workers, || {
-            let build_start = Instant::now();
-            if scene.dimension == 2 {
-                let sim = scene.build_2d()?;
-                let gauges = scene.gauges.iter().map(|g| g.build_2d()).collect();
-                drive(scene, sim, gauges, out, progress, threads, build_start)
-            } else {
-                let sim = scene.build_3d()?;
-                let gauges = scene.gauges.iter().map(|g| g.build_3d()).collect();
-                drive(scene, sim, gauges, out, progress, threads, build_start)
-            }
-        })
-    })
+    pool.install(|| with_busy_workers(scene.run.busy_workers, || work(threads)))
 }
 
-fn gauge_view<'a, V: Vector>(
+/// What a run is of, where it writes, and what it records beside the simulation's state.
+pub(crate) struct RunContext<'a> {
+    pub(crate) scene: &'a Scene,
+    pub(crate) out: &'a Path,
+    pub(crate) threads: usize,
+    pub(crate) build_time: Duration,
+}
+
+/// What a gauge may read of a simulation of `scene` at its current time; `kernel` is the
+/// interaction pass's kernel W(r).
+pub fn gauge_view<'a, V: Vector>(
     scene: &Scene,
     sim: &'a Simulation<V>,
     kernel: &'a dyn Fn(f64) -> f64,
@@ -85,17 +148,41 @@ fn gauge_view<'a, V: Vector>(
     }
 }
 
+/// The gauges of `scene.gauges` in the simulation's dimension.
+fn build_gauges<V: Vector>(scene: &Scene) -> Vec<Box<dyn Gauge<V>>> {
+    let built: Box<dyn Any> = if V::DIM == 2 {
+        Box::new(
+            scene
+                .gauges
+                .iter()
+                .map(|g| g.build_2d())
+                .collect::<Vec<_>>(),
+        )
+    } else {
+        Box::new(
+            scene
+                .gauges
+                .iter()
+                .map(|g| g.build_3d())
+                .collect::<Vec<_>>(),
+        )
+    };
+    *built
+        .downcast::<Vec<Box<dyn Gauge<V>>>>()
+        .expect("simulations are in DVec2 or DVec3")
+}
+
 /// Diagnostics sampled at gauge times.
 #[derive(Default)]
-struct Diagnostics {
-    max_density_variation: f64,
-    max_outside_tank: usize,
-    initial_mass: f64,
-    final_mass: f64,
+pub(crate) struct Diagnostics {
+    pub(crate) max_density_variation: f64,
+    pub(crate) max_outside_tank: usize,
+    pub(crate) initial_mass: f64,
+    pub(crate) final_mass: f64,
     initial_energy: Option<f64>,
     energy_scale: f64,
-    energy_drift: f64,
-    max_energy_growth: f64,
+    pub(crate) energy_drift: f64,
+    pub(crate) max_energy_growth: f64,
 }
 
 fn sample_diagnostics<V: Vector>(view: &GaugeView<V>, diagnostics: &mut Diagnostics) {
@@ -133,132 +220,198 @@ fn sample_diagnostics<V: Vector>(view: &GaugeView<V>, diagnostics: &mut Diagnost
     diagnostics.final_mass = mass;
 }
 
+/// The output times of a run: gauge rows every `run.gauge_interval`, VTK frames every
+/// `output.vtk_interval` (none when 0) and the listed free-surface times, each counted by the
+/// outputs written so far.
+struct OutputSchedule {
+    end: f64,
+    eps: f64,
+    gauge_interval: f64,
+    vtk_interval: f64,
+    surface_times: Vec<f64>,
+    gauges_written: u64,
+    vtk_written: u64,
+    surfaces_written: usize,
+}
+
+impl OutputSchedule {
+    fn new(scene: &Scene) -> Self {
+        let end = scene.run.end_time;
+        let mut surface_times: Vec<f64> = scene
+            .output
+            .surface_times
+            .iter()
+            .copied()
+            .filter(|&t| t <= end)
+            .collect();
+        surface_times.sort_by(f64::total_cmp);
+        Self {
+            end,
+            eps: 1e-9 * end.max(1.0),
+            gauge_interval: scene.run.gauge_interval,
+            vtk_interval: scene.output.vtk_interval,
+            surface_times,
+            gauges_written: 0,
+            vtk_written: 0,
+            surfaces_written: 0,
+        }
+    }
+
+    fn gauge_row_due(&self, time: f64) -> bool {
+        time >= self.gauges_written as f64 * self.gauge_interval - self.eps
+    }
+
+    /// The next free-surface time, if it has come.
+    fn surface_due(&self, time: f64) -> Option<f64> {
+        let next = *self.surface_times.get(self.surfaces_written)?;
+        (time >= next - self.eps).then_some(next)
+    }
+
+    fn vtk_due(&self, time: f64) -> bool {
+        self.vtk_interval > 0.0 && time >= self.vtk_written as f64 * self.vtk_interval - self.eps
+    }
+
+    fn at_end(&self, time: f64) -> bool {
+        time >= self.end - self.eps
+    }
+
+    /// The time the simulation may advance to before the next output.
+    fn next_stop(&self) -> f64 {
+        let mut limit = (self.gauges_written as f64 * self.gauge_interval).min(self.end);
+        if self.vtk_interval > 0.0 {
+            limit = limit.min(self.vtk_written as f64 * self.vtk_interval);
+        }
+        if let Some(&t) = self.surface_times.get(self.surfaces_written) {
+            limit = limit.min(t);
+        }
+        limit
+    }
+}
+
+/// The time loop: outputs at their times, advancing between them, until the end time or a
+/// failure; then the run folder's last files. Gives the simulation back.
 fn drive<V: Vector>(
-    scene: &Scene,
+    context: &RunContext,
     mut sim: Simulation<V>,
-    mut gauges: Vec<Box<dyn Gauge<V>>>,
-    out: &Path,
     progress: &mut (dyn FnMut(Progress) + Send),
-    threads: usize,
-    build_start: Instant,
-) -> Result<RunOutcome, Error> {
-    let build_time = build_start.elapsed();
+    complete_summary: &mut (dyn FnMut(&mut Summary, &Path) + Send),
+) -> Result<(RunOutcome, Simulation<V>), Error> {
+    let scene = context.scene;
+    let mut gauges = build_gauges::<V>(scene);
     let columns: Vec<String> = scene
         .gauges
         .iter()
         .map(|g| g.column().to_string())
         .collect();
-    let mut folder = RunFolder::create(out, &columns)?;
-    let end = scene.run.end_time;
-    let interval = scene.run.gauge_interval;
-    let vtk_interval = scene.output.vtk_interval;
-    let mut surface_times: Vec<f64> = scene
-        .output
-        .surface_times
-        .iter()
-        .copied()
-        .filter(|&t| t <= end)
-        .collect();
-    surface_times.sort_by(f64::total_cmp);
-    let mut gauge_k: u64 = 0;
-    let mut vtk_k: u64 = 0;
-    let mut surface_k = 0usize;
+    let mut folder = RunFolder::create(context.out, &columns)?;
+    let mut schedule = OutputSchedule::new(scene);
     let mut diagnostics = Diagnostics::default();
-    let eps = 1e-9 * end.max(1.0);
-    let started = Instant::now();
-    let mut failure = None;
     // A tank that does not move (or moves by zero) injects no energy.
     let forced = scene
         .tank
         .motion
         .as_ref()
-        .is_some_and(|m| crate::scene::motion_reach(&**m, end) > 0.0);
-    loop {
-        // Outputs due at the current time.
+        .is_some_and(|m| crate::scene::motion_reach(&**m, schedule.end) > 0.0);
+    let started = Instant::now();
+    let failure = loop {
         let output_start = Instant::now();
-        {
-            let force = &*sim.system.force;
-            let kernel = |r: f64| force.kernel_value(r);
-            let view = gauge_view(scene, &sim, &kernel);
-            if sim.time >= gauge_k as f64 * interval - eps {
-                let values: Vec<Option<f64>> =
-                    gauges.iter_mut().map(|g| g.measure(&view)).collect();
-                folder.gauge_row(sim.time, &values)?;
-                sample_diagnostics(&view, &mut diagnostics);
-                if gauge_k == 0 {
-                    diagnostics.initial_mass = diagnostics.final_mass;
-                }
-                gauge_k += 1;
-                // Without a driving motion the mechanical energy can only fall: growth beyond
-                // 5 % of Σ m g H is an instability.
-                if !forced && diagnostics.energy_drift > 0.05 {
-                    failure = Some(RunError {
-                        step: sim.step,
-                        time: sim.time,
-                        particle: "-".into(),
-                        quantity: "energy".into(),
-                        reason: format!(
-                            "mechanical energy grew by {:.1} % of m g H without any forcing: the scheme is unstable (time step above the stability limit, or no dissipation)",
-                            100.0 * diagnostics.energy_drift
-                        ),
-                    });
-                }
-            }
-            while surface_k < surface_times.len() && sim.time >= surface_times[surface_k] - eps {
-                folder.surface(surface_times[surface_k], &free_surface_points(&view, 0.75))?;
-                if scene.output.fluid_snapshots {
-                    let fluid = &sim.system.particles.position[..sim.system.particles.fluid_count];
-                    folder.points("fluid", surface_times[surface_k], fluid)?;
-                }
-                surface_k += 1;
-            }
-            if vtk_interval > 0.0 && sim.time >= vtk_k as f64 * vtk_interval - eps {
-                folder.vtk(
-                    sim.time,
-                    &sim.system.particles,
-                    &scene.output.fields,
-                    scene.output.include_walls,
-                )?;
-                vtk_k += 1;
-            }
-        }
+        let mut outputs = DueOutputs {
+            scene,
+            folder: &mut folder,
+            schedule: &mut schedule,
+            gauges: &mut gauges,
+            diagnostics: &mut diagnostics,
+        };
+        let energy_failure = outputs.write(&sim, forced)?;
         sim.stage_times.output += output_start.elapsed();
-        if failure.is_some() || sim.time >= end - eps {
-            break;
+        if energy_failure.is_some() || schedule.at_end(sim.time) {
+            break energy_failure;
         }
-        let mut limit = (gauge_k as f64 * interval).min(end);
-        if vtk_interval > 0.0 {
-            limit = limit.min(vtk_k as f64 * vtk_interval);
-        }
-        if surface_k < surface_times.len() {
-            limit = limit.min(surface_times[surface_k]);
-        }
-        if let Err(e) = sim.advance(limit) {
-            failure = Some(e);
-            break;
+        if let Err(e) = sim.advance(schedule.next_stop()) {
+            break Some(e);
         }
         progress(Progress {
             time: sim.time,
-            end_time: end,
+            end_time: schedule.end,
             step: sim.step,
         });
-    }
-    let wall_time = started.elapsed().as_secs_f64();
+    };
+    let wall_time = started.elapsed();
     folder.flush()?;
     if let Some(error) = &failure {
         dump_neighbourhood(&sim, error, folder.dir())?;
     }
-    let summary = summary_json(
-        scene,
-        &sim,
-        &diagnostics,
-        wall_time,
-        build_time.as_secs_f64(),
-        threads,
-        failure.as_ref(),
-    );
+    let mut summary = Summary::of_run(context, &sim, &diagnostics, wall_time, failure.as_ref());
+    complete_summary(&mut summary, folder.dir());
     folder.summary(&summary)?;
-    Ok(RunOutcome { summary, failure })
+    Ok((RunOutcome { summary, failure }, sim))
+}
+
+/// The outputs due at the simulation's current time, and what they write into.
+struct DueOutputs<'a, V: Vector> {
+    scene: &'a Scene,
+    folder: &'a mut RunFolder,
+    schedule: &'a mut OutputSchedule,
+    gauges: &'a mut [Box<dyn Gauge<V>>],
+    diagnostics: &'a mut Diagnostics,
+}
+
+impl<V: Vector> DueOutputs<'_, V> {
+    /// Writes the gauge row, free surfaces and VTK frame due now. Returns the energy
+    /// watchdog's failure: without a driving motion the mechanical energy can only fall, so
+    /// growth beyond 5 % of Σ m g H is an instability.
+    fn write(&mut self, sim: &Simulation<V>, forced: bool) -> Result<Option<RunError>, Error> {
+        let force = &*sim.system.force;
+        let kernel = |r: f64| force.kernel_value(r);
+        let view = gauge_view(self.scene, sim, &kernel);
+        let mut failure = None;
+        if self.schedule.gauge_row_due(sim.time) {
+            let values: Vec<Option<f64>> =
+                self.gauges.iter_mut().map(|g| g.measure(&view)).collect();
+            self.folder.gauge_row(sim.time, &values)?;
+            sample_diagnostics(&view, self.diagnostics);
+            if self.schedule.gauges_written == 0 {
+                self.diagnostics.initial_mass = self.diagnostics.final_mass;
+            }
+            self.schedule.gauges_written += 1;
+            if !forced && self.diagnostics.energy_drift > 0.05 {
+                failure = Some(energy_growth(sim, self.diagnostics.energy_drift));
+            }
+        }
+        while let Some(t) = self.schedule.surface_due(sim.time) {
+            self.folder.surface(t, &free_surface_points(&view, 0.75))?;
+            if self.scene.output.fluid_snapshots {
+                let fluid = &sim.system.particles.position[..sim.system.particles.fluid_count];
+                self.folder.points("fluid", t, fluid)?;
+            }
+            self.schedule.surfaces_written += 1;
+        }
+        if self.schedule.vtk_due(sim.time) {
+            let output = &self.scene.output;
+            self.folder.vtk(
+                sim.time,
+                &sim.system.particles,
+                &output.fields,
+                output.include_walls,
+            )?;
+            self.schedule.vtk_written += 1;
+        }
+        Ok(failure)
+    }
+}
+
+/// The energy watchdog's diagnosis.
+fn energy_growth<V: Vector>(sim: &Simulation<V>, drift: f64) -> RunError {
+    RunError {
+        step: sim.step,
+        time: sim.time,
+        particle: "-".into(),
+        quantity: "energy".into(),
+        reason: format!(
+            "mechanical energy grew by {:.1} % of m g H without any forcing: the scheme is unstable (time step above the stability limit, or no dissipation)",
+            100.0 * drift
+        ),
+    }
 }
 
 fn dump_neighbourhood<V: Vector>(
@@ -304,112 +457,4 @@ pub fn peak_memory_bytes() -> u64 {
             })
         })
         .map_or(0, |kb| kb * 1024)
-}
-
-fn summary_json<V: Vector>(
-    scene: &Scene,
-    sim: &Simulation<V>,
-    diagnostics: &Diagnostics,
-    wall_time: f64,
-    build_time: f64,
-    threads: usize,
-    failure: Option<&RunError>,
-) -> serde_json::Value {
-    let system = &sim.system;
-    let p = &system.particles;
-    let n = p.len() as f64;
-    let steps = sim.step as f64;
-    let st = &sim.stage_times;
-    let total = (st.neighbour_search
-        + st.interaction
-        + st.boundaries
-        + st.integration
-        + st.output
-        + st.watchdogs)
-        .as_secs_f64()
-        .max(1e-12);
-    let mass_error = if diagnostics.initial_mass > 0.0 {
-        (diagnostics.final_mass - diagnostics.initial_mass) / diagnostics.initial_mass
-    } else {
-        0.0
-    };
-    let mut warnings = scene.warnings();
-    if diagnostics.max_density_variation > 0.01 {
-        warnings.push(format!(
-            "density varied by {:.1} % (more than 1 %): the sound speed c0 = {:.2} m/s is too low for this flow to be weakly compressible",
-            100.0 * diagnostics.max_density_variation,
-            system.parameters.reference_sound_speed
-        ));
-    }
-    json!({
-        "scene": scene.name,
-        "case": scene.case,
-        "method": "sph",
-        "dimension": scene.dimension,
-        "status": if failure.is_some() { "stopped" } else { "completed" },
-        "failure": failure.map(|e| json!({
-            "message": e.to_string(),
-            "step": e.step, "time": e.time, "particle": e.particle,
-            "quantity": e.quantity, "reason": e.reason,
-        })),
-        "resolution": {
-            "spacing": system.parameters.spacing,
-            "smoothing_length": system.parameters.smoothing_length,
-            "fluid_particles": p.fluid_count,
-            "boundary_particles": p.boundary_count(),
-            "particles": p.len(),
-        },
-        "plugins": {
-            "kernel": serde_json::to_value(&scene.kernel).ok(),
-            "eos": serde_json::to_value(&scene.eos).ok(),
-            "integrator": serde_json::to_value(&scene.integrator).ok(),
-            "wall": serde_json::to_value(&scene.wall).ok(),
-            "viscosity": scene.viscosity,
-            "density_diffusion": scene.density_diffusion,
-            "motion": scene.tank.motion.as_ref().and_then(|m| serde_json::to_value(m).ok()),
-            "motion_frame": scene.tank.frame,
-            "interaction_pass": system.force.describe(),
-            "evaluations_per_step": sim.integrator.evaluations_per_step(),
-        },
-        "parameters": {
-            "reference_density": system.parameters.reference_density,
-            "sound_speed": system.parameters.reference_sound_speed,
-            "gravity": scene.physics.gravity,
-            "kinematic_viscosity": scene.physics.kinematic_viscosity,
-            "smoothing_ratio": scene.resolution.smoothing_ratio,
-            "wall_layers": scene.wall_layers(),
-            "cfl": scene.run.cfl,
-            "fixed_time_step": scene.run.fixed_time_step,
-            "end_time": scene.run.end_time,
-            "gauge_interval": scene.run.gauge_interval,
-        },
-        "threads": threads,
-        "simulated_time": sim.time,
-        "wall_time_s": wall_time,
-        "build_time_s": build_time,
-        "steps": sim.step,
-        "rhs_evaluations": system.evaluations,
-        "particle_steps_per_second": if wall_time > 0.0 { n * steps / wall_time } else { 0.0 },
-        "interactions_per_second": if wall_time > 0.0 { system.interactions as f64 / wall_time } else { 0.0 },
-        "peak_memory_bytes": peak_memory_bytes(),
-        "stage_share": {
-            "neighbour_search": st.neighbour_search.as_secs_f64() / total,
-            "interaction": st.interaction.as_secs_f64() / total,
-            "boundaries": st.boundaries.as_secs_f64() / total,
-            "integration": st.integration.as_secs_f64() / total,
-            "output": st.output.as_secs_f64() / total,
-            "watchdogs": st.watchdogs.as_secs_f64() / total,
-        },
-        "time_step": sim.time_steps,
-        "mass_error": mass_error,
-        "warnings": warnings,
-        "diagnostics": {
-            "energy_drift": diagnostics.energy_drift,
-            "max_energy_growth": diagnostics.max_energy_growth,
-            "max_density_variation": diagnostics.max_density_variation,
-            "max_particles_outside_tank": diagnostics.max_outside_tank,
-            "min_neighbours": system.last_stats.min_neighbours.1,
-        },
-        "errors": {},
-    })
 }

@@ -1,47 +1,22 @@
-//! Morris laminar viscosity as an extra pair pass, and the `[[pair_passes]]` scene section
-//! that names it.
+//! Morris laminar viscosity as an extra pair pass (`[[pair_passes]] type = "MorrisViscosity"`).
 //!
 //! Morris, Fox & Zhu (1997, J. Comput. Phys. 136), with `μ = ρ ν`:
 //! `dv_i/dt += Σ_j m_j ν (ρ_i + ρ_j) / (ρ_i ρ_j) · (x_ij·∇_i W_ij) / (r² + η²) · v_ij`,
 //! `η² = 0.01 h²`. Since `x_ij·∇_i W_ij = F(r) r² ≤ 0`, each term pulls `v_i` towards `v_j`.
 //!
 //! The built-in viscosities are monomorphised into the fused pass; any other pair physics is
-//! an [`ExtraPairPass`] that runs after it and adds to the accelerations. A Ressac scene file
-//! has no section that names extra passes, so this crate reads its own `[[pair_passes]]`
-//! array (see [`crate::CustomScene`]) and attaches the passes after `Scene::build_2d`.
+//! an [`ExtraPairPass`] that runs after it and adds to the accelerations, named in a scene's
+//! `[[pair_passes]]` array through core's [`PairPassPlugin`].
 
 use rayon::prelude::*;
-use ressac_core::force::{ExtraPairPass, PassInput, PassOutput};
+use ressac_core::force::{ExtraPairPass, PairPassContext, PairPassPlugin, PassInput, PassOutput};
 use ressac_core::neighbours::ParticleSet;
 use ressac_core::pair_terms::ViscosityChoice;
 use ressac_core::plugin::KernelPlugin;
 use ressac_core::scene::clone_via_json;
-use ressac_core::{DVec2, DVec3, Scene, SceneError, Simulation, Vector};
+use ressac_core::{DVec2, DVec3, SceneError, Vector};
 use serde::{Deserialize, Serialize};
 use std::fmt::Debug;
-
-/// A pair pass named in the `[[pair_passes]]` array of a scene of this crate.
-#[typetag::serde(tag = "type")]
-pub trait PairPassPlugin: Debug + Send + Sync {
-    /// Checks the pass against the scene and the built simulation, and attaches it. An error
-    /// here stops the build, before any time step.
-    fn attach_2d(
-        &self,
-        scene: &Scene,
-        simulation: &mut Simulation<DVec2>,
-    ) -> Result<(), SceneError>;
-    /// The 3D version.
-    fn attach_3d(
-        &self,
-        _scene: &Scene,
-        _simulation: &mut Simulation<DVec3>,
-    ) -> Result<(), SceneError> {
-        Err(SceneError::Plugin {
-            plugin: format!("{self:?}"),
-            reason: "not available in 3D".into(),
-        })
-    }
-}
 
 /// Scene entry: `[[pair_passes]] type = "MorrisViscosity"`, optional `kinematic_viscosity`
 /// (m²/s, default `physics.kinematic_viscosity`) and `no_slip_walls` (default false: wall
@@ -59,46 +34,35 @@ pub struct MorrisViscosity {
 }
 
 impl MorrisViscosity {
-    /// Resolves ν and checks what the pass needs from the scene and the simulation.
-    fn resolve(&self, scene: &Scene, boundary_in_sums: bool) -> Result<f64, SceneError> {
+    /// The pass for a scene (its checks included): ν resolved, the kernel copied.
+    pub fn build(&self, context: &PairPassContext) -> Result<MorrisPass, SceneError> {
         let plugin = "pair_passes.MorrisViscosity";
-        let nu = self
-            .kinematic_viscosity
-            .unwrap_or(scene.physics.kinematic_viscosity);
+        let spec = context.spec;
+        let nu = self.kinematic_viscosity.unwrap_or(spec.kinematic_viscosity);
         if !(nu.is_finite() && nu > 0.0) {
             return Err(SceneError::Plugin {
                 plugin: plugin.into(),
                 reason: format!(
                     "needs a kinematic viscosity > 0; neither pair_passes.kinematic_viscosity nor physics.kinematic_viscosity (= {}) provides one",
-                    scene.physics.kinematic_viscosity
+                    spec.kinematic_viscosity
                 ),
             });
         }
-        if scene.viscosity == ViscosityChoice::Laminar {
+        if spec.viscosity == ViscosityChoice::Laminar {
             return Err(SceneError::Plugin {
                 plugin: plugin.into(),
                 reason: "the scene's [viscosity] is already Laminar: the viscous stress would be counted twice".into(),
             });
         }
-        if self.no_slip_walls && !boundary_in_sums {
+        if self.no_slip_walls && !context.boundary_in_sums {
             return Err(SceneError::Plugin {
                 plugin: plugin.into(),
                 reason: "no_slip_walls needs wall particles that take part in the SPH sums (e.g. wall type \"DynamicBoundary\"); this scene's wall model keeps them out".into(),
             });
         }
-        Ok(nu)
-    }
-
-    /// The pass for a built simulation (checks included).
-    pub fn build<V: Vector>(
-        &self,
-        scene: &Scene,
-        boundary_in_sums: bool,
-    ) -> Result<MorrisPass, SceneError> {
-        let nu = self.resolve(scene, boundary_in_sums)?;
-        let kernel: Box<dyn KernelPlugin> = clone_via_json(&*scene.kernel)?;
-        let h = scene.smoothing_length();
-        let dim = V::DIM;
+        let kernel: Box<dyn KernelPlugin> = clone_via_json(context.kernel)?;
+        let h = spec.smoothing_length;
+        let dim = spec.dimension;
         Ok(MorrisPass {
             kinematic_viscosity: nu,
             no_slip_walls: self.no_slip_walls,
@@ -108,33 +72,21 @@ impl MorrisViscosity {
             kernel,
         })
     }
-
-    fn attach<V: Vector>(&self, scene: &Scene, sim: &mut Simulation<V>) -> Result<(), SceneError> {
-        let pass = self.build::<V>(scene, sim.system.wall.boundary_in_sums())?;
-        // The viscous time-step criterion dt ≤ 0.125 h² / ν (the core applies it to the
-        // built-in Laminar viscosity only).
-        let p = &mut sim.system.parameters;
-        p.viscous_time_step_viscosity = p.viscous_time_step_viscosity.max(pass.kinematic_viscosity);
-        sim.system.extra_passes.push(Box::new(pass));
-        Ok(())
-    }
 }
 
 #[typetag::serde(name = "MorrisViscosity")]
 impl PairPassPlugin for MorrisViscosity {
-    fn attach_2d(
+    fn build_2d(
         &self,
-        scene: &Scene,
-        simulation: &mut Simulation<DVec2>,
-    ) -> Result<(), SceneError> {
-        self.attach(scene, simulation)
+        context: &PairPassContext,
+    ) -> Result<Box<dyn ExtraPairPass<DVec2>>, SceneError> {
+        Ok(Box::new(self.build(context)?))
     }
-    fn attach_3d(
+    fn build_3d(
         &self,
-        scene: &Scene,
-        simulation: &mut Simulation<DVec3>,
-    ) -> Result<(), SceneError> {
-        self.attach(scene, simulation)
+        context: &PairPassContext,
+    ) -> Result<Box<dyn ExtraPairPass<DVec3>>, SceneError> {
+        Ok(Box::new(self.build(context)?))
     }
 }
 
@@ -193,6 +145,11 @@ impl MorrisPass {
 impl<V: Vector> ExtraPairPass<V> for MorrisPass {
     fn name(&self) -> String {
         format!("MorrisViscosity(ν = {:e} m²/s)", self.kinematic_viscosity)
+    }
+
+    /// ν: the pass limits the time step as a laminar viscosity would (`dt ≤ 0.125 h² / ν`).
+    fn time_step_viscosity(&self) -> f64 {
+        self.kinematic_viscosity
     }
 
     fn add(&self, input: &PassInput<V>, support_radius: f64, output: &mut PassOutput<V>) {

@@ -2,7 +2,7 @@
 //! Ressac's), bad parameters name the field and the value, and a plugin that needs something
 //! the scene does not provide stops the build of the simulation, before any step.
 
-use ressac_custom_physics::CustomScene;
+use ressac_custom_physics::scene_from_toml;
 use std::path::Path;
 
 fn text() -> String {
@@ -18,7 +18,7 @@ fn edit(from: &str, to: &str) -> String {
 
 fn load_error(text: &str, overrides: &[&str]) -> String {
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    CustomScene::from_toml(text, &overrides)
+    scene_from_toml(text, &overrides)
         .map(|_| ())
         .expect_err("the scene must be rejected")
         .to_string()
@@ -26,8 +26,8 @@ fn load_error(text: &str, overrides: &[&str]) -> String {
 
 fn build_error(text: &str, overrides: &[&str]) -> String {
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    let custom = CustomScene::from_toml(text, &overrides).expect("the scene itself is valid");
-    match custom.build_2d() {
+    let scene = scene_from_toml(text, &overrides).expect("the scene itself is valid");
+    match scene.build_2d() {
         Ok(_) => panic!("the build must fail"),
         Err(e) => e.to_string(),
     }
@@ -115,7 +115,7 @@ fn a_plugin_missing_what_it_needs_fails_when_the_simulation_is_built() {
         &["wall.repulsive_exponent", "2", "attractive_exponent"],
     );
     // The same pass is accepted with a wall model that provides what it needs.
-    let custom = CustomScene::from_toml(
+    let scene = scene_from_toml(
         &text(),
         &[
             "pair_passes.0.no_slip_walls=true".to_string(),
@@ -124,7 +124,7 @@ fn a_plugin_missing_what_it_needs_fails_when_the_simulation_is_built() {
         ],
     )
     .unwrap();
-    let sim = custom
+    let sim = scene
         .build_2d()
         .expect("DynamicBoundary provides wall particles in the sums");
     assert_eq!(sim.step, 0);

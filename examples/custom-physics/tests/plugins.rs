@@ -6,9 +6,10 @@ use ressac_core::eos::{EosReference, EquationOfState};
 use ressac_core::integrator::OdeSystem;
 use ressac_core::kernel::Kernel;
 use ressac_core::testing::{gradient_consistency, lattice_moments, radial_integral};
-use ressac_core::wall::{WallModel, WallPlugin};
-use ressac_core::{DVec2, DVec3, SceneError, Vector};
-use ressac_custom_physics::{run_2d, CustomScene, TaitBackground, TruncatedGaussian};
+use ressac_core::wall::WallModel;
+use ressac_core::Scene;
+use ressac_core::{DVec2, Vector};
+use ressac_custom_physics::{run_2d, scene_from_toml, TaitBackground, TruncatedGaussian};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -17,9 +18,16 @@ fn custom_scene_text() -> String {
     std::fs::read_to_string(path).unwrap()
 }
 
-fn load(overrides: &[&str]) -> CustomScene {
+fn load(overrides: &[&str]) -> Scene {
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    CustomScene::from_toml(&custom_scene_text(), &overrides).unwrap()
+    scene_from_toml(&custom_scene_text(), &overrides).unwrap()
+}
+
+/// A fresh run folder of one test in the system's temporary folder.
+fn run_folder(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("ressac-custom-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
 }
 
 #[test]
@@ -86,9 +94,9 @@ fn the_kernel_checks_catch_a_wrong_normalisation() {
 
 #[test]
 fn custom_scene_runs_with_every_plugin_of_the_crate() {
-    let custom = load(&[]);
-    let (mut sim, log) = run_2d(&custom, None).expect("run");
-    let scene = &custom.scene;
+    let scene = &load(&[]);
+    let dir = run_folder("every-plugin");
+    let (mut sim, log) = run_2d(scene, &dir).expect("run");
     assert!((sim.time - scene.run.end_time).abs() < 1e-9);
     assert!(sim.step > 100, "{} steps", sim.step);
 
@@ -100,10 +108,10 @@ fn custom_scene_runs_with_every_plugin_of_the_crate() {
     assert!((sim.system.force.kernel_value(0.0) / w0 - 1.0).abs() < 1e-12);
     assert!((sim.system.force.support_radius() - 3.0 * h).abs() < 1e-12);
 
-    // Integrator: Euler-Cromer's two evaluations per step (plus the initial evaluation and
-    // the one after attaching the pair pass).
+    // Integrator: Euler-Cromer's two evaluations per step, plus the initial evaluation (the
+    // scene's pair pass is part of every evaluation, the first included).
     assert_eq!(format!("{:?}", sim.integrator), "EulerCromer");
-    assert_eq!(sim.system.evaluations, 2 + 2 * sim.step);
+    assert_eq!(sim.system.evaluations, 1 + 2 * sim.step);
 
     // Equation of state: after an evaluation every pressure is the custom law's, which is
     // Tait's plus the background pressure.
@@ -185,6 +193,7 @@ fn custom_scene_runs_with_every_plugin_of_the_crate() {
         "the pass changed the accelerations by {largest} m/s²"
     );
     assert!(power < 0.0, "viscous power {power} W/m");
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// Still water with the user's plugins (Symplectic time stepping from ressac-integrators):
@@ -193,7 +202,7 @@ fn custom_scene_runs_with_every_plugin_of_the_crate() {
 /// spacing (too slow for a test).
 #[test]
 fn still_water_with_the_users_plugins_is_hydrostatic() {
-    let custom = load(&[
+    let scene = load(&[
         "fluid.0.max=[0.3,0.12]",
         "resolution.spacing=0.01",
         "integrator.type=\"Symplectic\"",
@@ -201,7 +210,9 @@ fn still_water_with_the_users_plugins_is_hydrostatic() {
         "run.end_time=1.0",
         "gauges.0.position=[0.15,0.0]",
     ]);
-    let (_, log) = run_2d(&custom, None).expect("run");
+    let dir = run_folder("still-water");
+    let (_, log) = run_2d(&scene, &dir).expect("run");
+    let _ = std::fs::remove_dir_all(&dir);
     let expected = 1000.0 * 9.81 * 0.12;
     let late: Vec<f64> = log
         .series("p_floor")
@@ -226,22 +237,17 @@ impl<V: Vector> WallModel<V> for NoWall {
         false
     }
 }
-#[typetag::serde(name = "NoWall")]
-impl WallPlugin for NoWall {
-    fn build_2d(&self) -> Result<Box<dyn WallModel<DVec2>>, SceneError> {
-        Ok(Box::new(NoWall))
-    }
-    fn build_3d(&self) -> Result<Box<dyn WallModel<DVec3>>, SceneError> {
-        Ok(Box::new(NoWall))
-    }
-}
+ressac_core::wall_plugin!(NoWall, "NoWall");
 
 #[test]
 fn without_the_wall_model_the_fluid_leaves_the_tank() {
     // The clearance check above can fail: with a wall plugin defined in this test that
     // exerts no force, the water falls through the floor.
-    let custom = load(&["wall={type=\"NoWall\"}", "run.end_time=0.05"]);
-    match run_2d(&custom, None) {
+    let scene = load(&["wall={type=\"NoWall\"}", "run.end_time=0.05"]);
+    let dir = run_folder("no-wall");
+    let result = run_2d(&scene, &dir);
+    let _ = std::fs::remove_dir_all(&dir);
+    match result {
         Ok((_, log)) => {
             let (_, last) = *log.series("clearance").last().unwrap();
             assert!(last < 0.0, "clearance {last} m without a wall");

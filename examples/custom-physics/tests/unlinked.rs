@@ -9,7 +9,8 @@ use ressac_core::Scene;
 fn plugins_of_an_unlinked_crate_are_unknown_names() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/custom.toml");
     let text = std::fs::read_to_string(path).unwrap();
-    // Ressac's own scene without this crate's `[[pair_passes]]` extension.
+    // Without its pair pass, so that the first unknown name is a kernel, EOS, integrator or
+    // wall of the crate.
     let text = text.replace("[[pair_passes]]\ntype = \"MorrisViscosity\"\n", "");
     let message = Scene::from_toml(&text, &[]).unwrap_err().to_string();
     assert!(message.contains("unknown variant"), "{message}");

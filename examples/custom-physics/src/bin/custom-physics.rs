@@ -1,10 +1,11 @@
 //! Runs a scene of this crate (default `scenes/custom.toml`) and prints what the plugins did.
 //!
-//! `custom-physics [scene.toml] [--out DIR] [--set key=value]...`
+//! `custom-physics [scene.toml] [--out DIR] [--set key=value]...` (the run folder defaults to
+//! `ressac-custom-physics` in the system's temporary folder).
 
 use ressac_core::integrator::OdeSystem;
 use ressac_core::Vector;
-use ressac_custom_physics::{run_2d, stats, CustomScene};
+use ressac_custom_physics::{run_2d, scene_from_file, stats};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -34,10 +35,10 @@ fn main() -> ExitCode {
 }
 
 fn run(path: &std::path::Path, out: Option<PathBuf>, overrides: &[String]) -> Result<(), String> {
-    let custom = CustomScene::from_file(path, overrides).map_err(|e| e.to_string())?;
-    let scene = &custom.scene;
+    let scene = &scene_from_file(path, overrides).map_err(|e| e.to_string())?;
     println!("scene {} ({})", scene.name, path.display());
-    let (mut sim, log) = run_2d(&custom, out.as_deref()).map_err(|e| e.to_string())?;
+    let out = out.unwrap_or_else(|| std::env::temp_dir().join("ressac-custom-physics"));
+    let (mut sim, log) = run_2d(scene, &out).map_err(|e| e.to_string())?;
     let system = &sim.system;
     let p = &system.particles;
     println!(
@@ -86,13 +87,13 @@ fn run(path: &std::path::Path, out: Option<PathBuf>, overrides: &[String]) -> Re
         s.wall_calls, s.wall_contacts, s.wall_max_acceleration
     );
     println!("gauges:");
-    println!("  t        {}", log.columns.join("  "));
-    for (t, values) in &log.rows {
-        let cells: Vec<String> = values
+    println!("  {}", log.columns.join("  "));
+    for row in &log.rows {
+        let cells: Vec<String> = row
             .iter()
             .map(|v| v.map_or("-".into(), |v| format!("{v:.5e}")))
             .collect();
-        println!("  {t:.4}  {}", cells.join("  "));
+        println!("  {}", cells.join("  "));
     }
     // The viscous part of the accelerations: two evaluations of the final state, with and
     // without the extra passes.
@@ -106,8 +107,6 @@ fn run(path: &std::path::Path, out: Option<PathBuf>, overrides: &[String]) -> Re
         .fold(0.0, f64::max);
     sim.system.extra_passes = passes;
     println!("the extra pass changes the final accelerations by up to {change:.3e} m/s²");
-    if let Some(out) = out {
-        println!("gauges written to {}", out.join("gauges.csv").display());
-    }
+    println!("run folder: {}", out.display());
     Ok(())
 }

@@ -1,11 +1,13 @@
-//! `ressac`: run a scene file into a run folder.
+//! `ressac`: run a scene file into a run folder (`run`), the validation matrix and its report
+//! (`validate`), the stability suite (`stability`).
 
 use clap::{Parser, Subcommand};
 use indicatif::MultiProgress;
 use indicatif::{ProgressBar, ProgressStyle};
+use ressac_examples::scenes::read_fragment;
 use ressac_examples::validate::{validate, Mode, ValidateOptions};
 use ressac_examples::{run_file, CliError};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -28,7 +30,14 @@ enum Command {
         /// Output folder.
         #[arg(long)]
         out: PathBuf,
-        /// Override a scene value, e.g. `--set resolution.spacing=0.005` (repeatable).
+        /// Apply a scene fragment: a TOML file of scene tables, such as Ressac's
+        /// recommended plugin set `examples/scenes/sets/ressac.toml`. Its keys override the
+        /// scene's, in the order of the file, before any `--set` (repeatable, applied in
+        /// order).
+        #[arg(long = "with", value_name = "FILE")]
+        fragments: Vec<PathBuf>,
+        /// Override a scene value, e.g. `--set resolution.spacing=0.005` (repeatable; after
+        /// the fragments of `--with`).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         overrides: Vec<String>,
         /// No progress bar.
@@ -200,32 +209,53 @@ fn main() -> ExitCode {
         Command::Run {
             scene,
             out,
+            fragments,
             overrides,
             quiet,
-        } => {
-            let bar = progress_bar(quiet);
-            let bar_handle = bar.clone();
-            let mut update = move |t: f64, end: f64| show_time(&bar_handle, t, end);
-            let result = run_file(&scene, &overrides, &out, &mut update);
-            bar.finish_and_clear();
-            match result {
-                Ok(summary) => {
-                    println!("{}", brief(&summary));
-                    ExitCode::SUCCESS
-                }
-                Err(CliError::Input(message)) => {
-                    eprintln!("error: {message}");
-                    ExitCode::from(2)
-                }
-                Err(CliError::Stopped(message)) => {
-                    eprintln!("error: {message}");
-                    eprintln!(
-                        "(gauges so far, summary.json and failure_neighbourhood.vtp are in {})",
-                        out.display()
-                    );
-                    ExitCode::from(3)
-                }
+        } => run(&scene, &out, &fragments, overrides, quiet),
+    }
+}
+
+/// `ressac run`: the fragments' settings, then the `--set` overrides, over the scene file.
+fn run(
+    scene: &Path,
+    out: &Path,
+    fragments: &[PathBuf],
+    overrides: Vec<String>,
+    quiet: bool,
+) -> ExitCode {
+    let mut settings = Vec::new();
+    for fragment in fragments {
+        match read_fragment(fragment) {
+            Ok(fragment_settings) => settings.extend(fragment_settings),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
             }
+        }
+    }
+    settings.extend(overrides);
+    let bar = progress_bar(quiet);
+    let bar_handle = bar.clone();
+    let mut update = move |t: f64, end: f64| show_time(&bar_handle, t, end);
+    let result = run_file(scene, &settings, out, &mut update);
+    bar.finish_and_clear();
+    match result {
+        Ok(summary) => {
+            println!("{}", brief(&summary));
+            ExitCode::SUCCESS
+        }
+        Err(CliError::Input(message)) => {
+            eprintln!("error: {message}");
+            ExitCode::from(2)
+        }
+        Err(CliError::Stopped(message)) => {
+            eprintln!("error: {message}");
+            eprintln!(
+                "(gauges so far, summary.json and failure_neighbourhood.vtp are in {})",
+                out.display()
+            );
+            ExitCode::from(3)
         }
     }
 }

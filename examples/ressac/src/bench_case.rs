@@ -3,16 +3,13 @@
 //! resolution, the interaction pass's input for its current state, and the same pass with
 //! its plugins chosen in Rust code.
 
-use crate::validate::RESSAC_SET;
+use crate::scenes::scene_text;
 use ressac_core::force::{FusedPass, PassInput};
 use ressac_core::kernel::KernelEval;
 use ressac_core::pair_terms::{ArtificialViscosity, DensityDiffusion};
 use ressac_core::simulation::Simulation;
 use ressac_core::{DVec2, Scene};
 use ressac_kernels::WendlandC2;
-
-const DAM_BREAK: &str = include_str!("../scenes/dam_break.toml");
-const SLOSHING: &str = include_str!("../scenes/sloshing.toml");
 
 /// The dam break with `n` particles across the column (2n² fluid particles) and Ressac's
 /// default set (Wendland C2, Tait, α = 0.1, δ-SPH with the hydrostatic correction of
@@ -26,28 +23,30 @@ pub fn dam_break(n: usize) -> (Scene, Simulation<DVec2>) {
 /// [`dam_break`] with further scene overrides after Ressac's set (for example
 /// `viscosity={ type = "None" }` to leave a term out).
 pub fn dam_break_with(n: usize, extra: &[&str]) -> (Scene, Simulation<DVec2>) {
-    case_with(DAM_BREAK, 0.146 / n as f64, 0.02, extra)
+    case_with("dam_break.toml", 0.146 / n as f64, 0.02, extra)
 }
 
 /// The sloshing tank at the paper's finest SPH resolution (163×49 fluid particles) with
 /// Ressac's set and further overrides (for example `tank.frame="tank_frame"`), advanced to
 /// t = 0.02 s.
 pub fn sloshing_with(extra: &[&str]) -> (Scene, Simulation<DVec2>) {
-    case_with(SLOSHING, 0.002454, 0.02, extra)
+    case_with("sloshing.toml", 0.002454, 0.02, extra)
 }
 
-/// A shipped scene at `spacing` with Ressac's set and `extra` overrides, advanced to `start_time`.
+/// The shipped scene file `scene_file` at `spacing` with Ressac's set and `extra` overrides, advanced
+/// to `start_time`.
 fn case_with(
-    scene_text: &str,
+    scene_file: &str,
     spacing: f64,
     start_time: f64,
     extra: &[&str],
 ) -> (Scene, Simulation<DVec2>) {
     crate::link_plugins();
     let mut overrides = vec![format!("resolution.spacing={spacing}")];
-    overrides.extend(RESSAC_SET.iter().map(|s| s.to_string()));
+    overrides.extend(crate::recommended_set().expect("the embedded recommended set parses"));
     overrides.extend(extra.iter().map(|s| s.to_string()));
-    let scene = Scene::from_toml(scene_text, &overrides).expect("the benchmark scene parses");
+    let scene =
+        Scene::from_toml(scene_text(scene_file), &overrides).expect("the benchmark scene parses");
     let mut sim = scene.build_2d().expect("the benchmark scene builds");
     while sim.time < start_time {
         sim.advance(start_time).expect("the benchmark case runs");

@@ -4,9 +4,12 @@
 use ressac_examples::metrics::GaugeTable;
 use std::path::{Path, PathBuf};
 
-/// The repository's scene folder.
+/// The repository's scene folder, `examples/scenes/`.
 pub fn scenes() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes")
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("the crate is in examples/")
+        .join("scenes")
 }
 
 /// A temporary folder of one test, removed when dropped unless the test is failing (so a

@@ -6,10 +6,11 @@ mod common;
 
 use common::*;
 use ressac_core::run::run_scene;
+use ressac_core::summary::Summary;
 use ressac_core::Scene;
 use ressac_examples::{link_plugins, load_scene, metrics};
 
-fn run(scene: &Scene, dir: &std::path::Path) -> serde_json::Value {
+fn run(scene: &Scene, dir: &std::path::Path) -> Summary {
     let outcome = run_scene(scene, dir, &mut |_| {}).expect("run");
     assert!(
         outcome.failure.is_none(),
@@ -51,7 +52,7 @@ fn still_water(wall: &str, pressure_tolerance: f64) {
         (level - 0.12).abs() < 0.008,
         "water level at the wall {level} m"
     );
-    assert_eq!(summary["diagnostics"]["max_particles_outside_tank"], 0);
+    assert_eq!(summary.diagnostics.max_particles_outside_tank, 0);
 }
 
 #[test]
@@ -261,7 +262,7 @@ fn obstacle_wet_regions_of_sph_and_vof_agree_at_t_0_20() {
 #[test]
 fn a_recorded_run_is_reused_only_when_scene_and_overrides_match() {
     let dir = temp_dir("reuse");
-    let scene = ressac_examples::validate::scene_text("dam_break.toml");
+    let scene = ressac_examples::scenes::scene_text("dam_break.toml");
     let overrides: Vec<String> = vec![
         "resolution.spacing=0.0292".into(),
         "run.end_time=0.05".into(),

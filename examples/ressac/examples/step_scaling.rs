@@ -249,80 +249,86 @@ fn quantile(values: &mut [f64], q: f64) -> f64 {
     values[((values.len() - 1) as f64 * q).round() as usize]
 }
 
-fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let rounds: usize = args.get(1).map_or(20, |a| a.parse().expect("ROUNDS"));
-    let sizes: Vec<usize> = args.get(2).map_or(vec![50, 100, 200], |a| {
-        a.split(',').map(|n| n.parse().expect("n")).collect()
-    });
-    let pools: Vec<rayon::ThreadPool> = [1, 2]
-        .iter()
-        .map(|&t| {
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(t)
-                .build()
-                .expect("thread pool")
-        })
-        .collect();
-    // (pool, idle workers poll for work instead of sleeping: `run.busy_workers`).
-    let configurations = [(0, false), (1, false), (1, true)];
-    let label = |c: usize| {
-        let (pool, busy) = configurations[c];
-        let threads = pools[pool].current_num_threads();
-        match (threads, busy) {
-            (1, _) => "1".to_string(),
-            (t, true) => format!("{t}, busy workers"),
-            (t, false) => format!("{t}, sleeping workers"),
-        }
-    };
-    // One simulation per size and configuration (identical states: the step is
-    // deterministic on any number of threads), so each keeps its own stage timings.
-    let mut sims: Vec<Vec<Simulation<DVec2>>> = sizes
-        .iter()
-        .map(|&n| {
-            configurations
-                .iter()
-                .map(|_| bench_case::dam_break(n).1)
-                .collect()
-        })
-        .collect();
-    for per_configuration in sims.iter_mut() {
-        for sim in per_configuration.iter_mut() {
-            sim.stage_times = Default::default();
-        }
+/// The timed configurations: (index into the pools, idle workers poll for work instead of
+/// sleeping: `run.busy_workers`).
+const CONFIGURATIONS: [(usize, bool); 3] = [(0, false), (1, false), (1, true)];
+
+/// How a configuration is named in the tables.
+fn configuration_label(pools: &[rayon::ThreadPool], c: usize) -> String {
+    let (pool, busy) = CONFIGURATIONS[c];
+    match (pools[pool].current_num_threads(), busy) {
+        (1, _) => "1".to_string(),
+        (t, true) => format!("{t}, busy workers"),
+        (t, false) => format!("{t}, sleeping workers"),
     }
-    // times[size][configuration]: seconds per step.
-    let mut times = vec![vec![Vec::new(); configurations.len()]; sizes.len()];
-    // reference[pool]: seconds per run of the machine's reference workload.
-    let mut reference = vec![Vec::new(); pools.len()];
+}
+
+/// The samples of the interleaved rounds.
+struct Samples {
+    /// `steps[size][configuration]`: seconds per step.
+    steps: Vec<Vec<Vec<f64>>>,
+    /// `reference[pool]`: seconds per run of the machine's reference workload.
+    reference: Vec<Vec<f64>>,
+}
+
+/// Times `rounds` rounds of the reference workload on each pool and of the steps of each
+/// size in each configuration. `sims[size][configuration]` keep their stage timings.
+fn time_rounds(
+    pools: &[rayon::ThreadPool],
+    sims: &mut [Vec<Simulation<DVec2>>],
+    rounds: usize,
+) -> Samples {
+    let mut samples = Samples {
+        steps: vec![vec![Vec::new(); CONFIGURATIONS.len()]; sims.len()],
+        reference: vec![Vec::new(); pools.len()],
+    };
     for _ in 0..rounds {
-        for (pool, samples) in pools.iter().zip(reference.iter_mut()) {
+        for (pool, reference) in pools.iter().zip(samples.reference.iter_mut()) {
             pool.install(|| {
                 let start = Instant::now();
                 std::hint::black_box(reference_workload());
-                samples.push(start.elapsed().as_secs_f64());
+                reference.push(start.elapsed().as_secs_f64());
             });
         }
-        for (per_configuration_sims, per_configuration) in sims.iter_mut().zip(times.iter_mut()) {
-            for ((&(pool, busy), samples), sim) in configurations
+        for (per_configuration_sims, per_configuration) in
+            sims.iter_mut().zip(samples.steps.iter_mut())
+        {
+            for ((&(pool, busy), step_samples), sim) in CONFIGURATIONS
                 .iter()
                 .zip(per_configuration.iter_mut())
                 .zip(per_configuration_sims.iter_mut())
             {
-                time_steps(&pools[pool], busy, sim, samples);
+                time_steps(&pools[pool], busy, sim, step_samples);
             }
         }
     }
+    samples
+}
+
+/// The smallest size's cost per particle-step in one configuration: median, lower quartile,
+/// and median per fluid particle.
+#[derive(Clone, Copy, Default)]
+struct BaseCost {
+    median: f64,
+    quartile: f64,
+    fluid: f64,
+}
+
+/// The scaling table: a row per size and configuration.
+fn print_scaling_table(
+    pools: &[rayon::ThreadPool],
+    sims: &[Vec<Simulation<DVec2>>],
+    steps: &mut [Vec<Vec<f64>>],
+    rounds: usize,
+) {
     println!(
         "{rounds} rounds × {STEPS_PER_ROUND} steps per configuration, interleaved; median (min) of the step times"
     );
     println!("| particles (fluid) | threads | ms/step: median (min) [lower quartile] | particle-steps/s: median (min) [lower quartile] | fluid particle-steps/s (median) | cost/particle-step vs smallest: median [lower quartile] | cost/fluid particle-step vs smallest (median) | speed-up: median [lower quartile] | speed-up per round: median [quartiles] |");
     println!("|---|---|---|---|---|---|---|---|---|");
-    let mut base_cost = vec![0.0; configurations.len()];
-    let mut base_quartile_cost = vec![0.0; configurations.len()];
-    let mut base_fluid_cost = vec![0.0; configurations.len()];
+    let mut base = [BaseCost::default(); CONFIGURATIONS.len()];
     for (k, (per_configuration_sims, per_configuration)) in
-        sims.iter().zip(times.iter_mut()).enumerate()
+        sims.iter().zip(steps.iter_mut()).enumerate()
     {
         let sim = &per_configuration_sims[0];
         let particles = sim.system.particles.len() as f64;
@@ -338,17 +344,33 @@ fn main() {
             let min = minimum(samples);
             let med = median(samples);
             let quartile = quantile(samples, 0.25);
-            let cost = med / particles;
-            let quartile_cost = quartile / particles;
             if k == 0 {
-                base_cost[c] = cost;
-                base_quartile_cost[c] = quartile_cost;
-                base_fluid_cost[c] = med / fluid;
+                base[c] = BaseCost {
+                    median: med / particles,
+                    quartile: quartile / particles,
+                    fluid: med / fluid,
+                };
             }
-            let mut ratios = paired[c].clone();
+            let speed_up = (c != 0).then(|| {
+                let mut ratios = paired[c].clone();
+                (
+                    format!(
+                        "{:.2} [{:.2}]",
+                        one_thread / med,
+                        one_thread_quartile / quartile
+                    ),
+                    format!(
+                        "{:.2} [{:.2}–{:.2}]",
+                        median(&mut ratios),
+                        quantile(&mut ratios, 0.25),
+                        quantile(&mut ratios, 0.75)
+                    ),
+                )
+            });
+            let (speed_up, per_round) = speed_up.unwrap_or(("–".into(), "–".into()));
             println!(
-                "| {particles} ({fluid}) | {} | {:.3} ({:.3}) [{:.3}] | {:.3e} ({:.3e}) [{:.3e}] | {:.3e} | {:+.1} % [{:+.1} %] | {:+.1} % | {} | {} |",
-                label(c),
+                "| {particles} ({fluid}) | {} | {:.3} ({:.3}) [{:.3}] | {:.3e} ({:.3e}) [{:.3e}] | {:.3e} | {:+.1} % [{:+.1} %] | {:+.1} % | {speed_up} | {per_round} |",
+                configuration_label(pools, c),
                 med * 1e3,
                 min * 1e3,
                 quartile * 1e3,
@@ -356,27 +378,16 @@ fn main() {
                 particles / min,
                 particles / quartile,
                 fluid / med,
-                100.0 * (cost / base_cost[c] - 1.0),
-                100.0 * (quartile_cost / base_quartile_cost[c] - 1.0),
-                100.0 * (med / fluid / base_fluid_cost[c] - 1.0),
-                if c == 0 {
-                    "–".to_string()
-                } else {
-                    format!("{:.2} [{:.2}]", one_thread / med, one_thread_quartile / quartile)
-                },
-                if c == 0 {
-                    "–".to_string()
-                } else {
-                    format!(
-                        "{:.2} [{:.2}–{:.2}]",
-                        median(&mut ratios),
-                        quantile(&mut ratios, 0.25),
-                        quantile(&mut ratios, 0.75)
-                    )
-                },
+                100.0 * (med / particles / base[c].median - 1.0),
+                100.0 * (quartile / particles / base[c].quartile - 1.0),
+                100.0 * (med / fluid / base[c].fluid - 1.0),
             );
         }
     }
+}
+
+/// The machine's own 2-thread speed-up on the reference workload.
+fn print_reference(reference: &mut [Vec<f64>]) {
     // The per-round ratios first: the medians below sort the samples.
     let mut reference_ratios = round_ratios(&reference[0], &reference[1], 1);
     let (one, two) = reference.split_at_mut(1);
@@ -391,11 +402,15 @@ fn main() {
         quantile(&mut reference_ratios, 0.25),
         quantile(&mut reference_ratios, 0.75)
     );
+}
+
+/// The stage times per step of every size and configuration.
+fn print_stage_times(pools: &[rayon::ThreadPool], sims: &[Vec<Simulation<DVec2>>], rounds: usize) {
     println!();
     println!(
         "Stage times per step, ms (sort; interaction pass; EOS and walls; integrator; watchdogs):"
     );
-    for per_configuration_sims in &sims {
+    for per_configuration_sims in sims {
         for (c, sim) in per_configuration_sims.iter().enumerate() {
             let steps = (rounds * STEPS_PER_ROUND) as f64;
             let t = &sim.stage_times;
@@ -403,7 +418,7 @@ fn main() {
             println!(
                 "{} particles, {} thread(s): {:.3}; {:.3}; {:.3}; {:.3}; {:.3}",
                 sim.system.particles.len(),
-                label(c),
+                configuration_label(pools, c),
                 ms(t.neighbour_search),
                 ms(t.interaction),
                 ms(t.boundaries),
@@ -412,6 +427,42 @@ fn main() {
             );
         }
     }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let rounds: usize = args.get(1).map_or(20, |a| a.parse().expect("ROUNDS"));
+    let sizes: Vec<usize> = args.get(2).map_or(vec![50, 100, 200], |a| {
+        a.split(',').map(|n| n.parse().expect("n")).collect()
+    });
+    let pools: Vec<rayon::ThreadPool> = [1, 2]
+        .iter()
+        .map(|&t| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(t)
+                .build()
+                .expect("thread pool")
+        })
+        .collect();
+    // One simulation per size and configuration (identical states: the step is
+    // deterministic on any number of threads), so each keeps its own stage timings.
+    let mut sims: Vec<Vec<Simulation<DVec2>>> = sizes
+        .iter()
+        .map(|&n| {
+            CONFIGURATIONS
+                .iter()
+                .map(|_| {
+                    let mut sim = bench_case::dam_break(n).1;
+                    sim.stage_times = Default::default();
+                    sim
+                })
+                .collect()
+        })
+        .collect();
+    let mut samples = time_rounds(&pools, &mut sims, rounds);
+    print_scaling_table(&pools, &sims, &mut samples.steps, rounds);
+    print_reference(&mut samples.reference);
+    print_stage_times(&pools, &sims, rounds);
     // Both comparisons run on the 2-thread pool.
     plugin_selection(&pools[1], rounds, &sizes);
     leave_out(&pools[1], rounds);

@@ -7,14 +7,20 @@
 //!   `T = t sqrt(2g/a)`. The raw error is the RMS of `T_sim − T_exp`; the shifted error is
 //!   the RMS after removing the best constant shift (the mean difference), which absorbs the
 //!   gate-opening delay of the experiment.
+//! - Differences between two runs' series: the RMS of `a − b` at b's sample times, `a`
+//!   interpolated linearly ([`rms_difference`]); first contact times of 0/1 columns.
+//!
+//! [`case_errors`] gives the errors `summary.json` records for a run of a reference case.
 
+pub use ressac_core::gauges::GaugeTable;
+use ressac_core::summary::CaseErrors;
 use std::path::Path;
 
 /// Martin & Moyce (1952) Table 2 as stored in `data/mm1952_front_table2.csv` (with its
 /// source line).
-pub const MARTIN_MOYCE_CSV: &str = include_str!("../data/mm1952_front_table2.csv");
+pub const MARTIN_MOYCE_CSV: &str = include_str!("../../data/mm1952_front_table2.csv");
 /// Koshizuka & Oka (1996) front, as stored in `data/ko1996_front_pysph.csv`.
-pub const KOSHIZUKA_OKA_CSV: &str = include_str!("../data/ko1996_front_pysph.csv");
+pub const KOSHIZUKA_OKA_CSV: &str = include_str!("../../data/ko1996_front_pysph.csv");
 
 /// `(Z, T)` pairs of a CSV whose first data columns are named in `z_column` and `t_column`.
 pub fn read_front_data(csv: &str, z_column: &str, t_column: &str) -> Vec<(f64, f64)> {
@@ -46,50 +52,6 @@ pub fn martin_moyce() -> Vec<(f64, f64)> {
 /// Koshizuka & Oka front points `(Z, T)`.
 pub fn koshizuka_oka() -> Vec<(f64, f64)> {
     read_front_data(KOSHIZUKA_OKA_CSV, "Z", "T")
-}
-
-/// The columns of a `gauges.csv`.
-#[derive(Clone, Debug, Default)]
-pub struct GaugeTable {
-    /// Column names (the first is `t`).
-    pub columns: Vec<String>,
-    /// Rows; empty cells are `None`.
-    pub rows: Vec<Vec<Option<f64>>>,
-}
-
-impl GaugeTable {
-    /// Reads a `gauges.csv`.
-    pub fn read(path: &Path) -> Result<Self, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        Ok(Self::parse(&text))
-    }
-
-    /// Parses CSV text.
-    pub fn parse(text: &str) -> Self {
-        let mut lines = text.lines();
-        let columns = lines
-            .next()
-            .unwrap_or("")
-            .split(',')
-            .map(|s| s.trim().to_string())
-            .collect();
-        let rows = lines
-            .filter(|l| !l.trim().is_empty())
-            .map(|l| l.split(',').map(|c| c.trim().parse::<f64>().ok()).collect())
-            .collect();
-        Self { columns, rows }
-    }
-
-    /// `(t, value)` of a column, skipping empty cells.
-    pub fn series(&self, name: &str) -> Vec<(f64, f64)> {
-        let Some(k) = self.columns.iter().position(|c| c == name) else {
-            return Vec::new();
-        };
-        self.rows
-            .iter()
-            .filter_map(|r| Some((r.first().copied().flatten()?, r.get(k).copied().flatten()?)))
-            .collect()
-    }
 }
 
 /// The front error of a dam-break run against Martin & Moyce.
@@ -150,6 +112,85 @@ pub fn front_error(x_front: &[(f64, f64)], a: f64, g: f64, tank_width: f64) -> O
         reached: arrivals.len(),
         arrivals,
     })
+}
+
+impl FrontError {
+    /// The front errors as `summary.json` records them.
+    pub fn case_errors(&self) -> CaseErrors {
+        CaseErrors {
+            front_rms_raw: Some(self.raw),
+            front_rms_shifted: Some(self.shifted),
+            front_shift: Some(self.shift),
+            front_stations_reached: Some(self.reached),
+            front_stations: Some(self.stations),
+        }
+    }
+}
+
+/// What error metrics need to know about a case.
+#[derive(Clone, Debug)]
+pub struct CaseReference {
+    /// `dam_break`, `sloshing` or `obstacle`.
+    pub case: String,
+    /// Dam-break column width a, m.
+    pub column_width: f64,
+    /// The front is compared with Martin & Moyce up to this abscissa (the right wall, or
+    /// the obstacle's left face), m.
+    pub tank_width: f64,
+    /// |g|.
+    pub gravity: f64,
+}
+
+/// The errors of the run whose `gauges.csv` is `gauges` against its case's reference data:
+/// the dam break and the obstacle case compare their front with Martin & Moyce; other
+/// cases have none here (the validation report compares them with VOF).
+pub fn case_errors(gauges: &Path, reference: &CaseReference) -> Result<CaseErrors, String> {
+    let table = GaugeTable::read(gauges)?;
+    if reference.case != "dam_break" && reference.case != "obstacle" {
+        return Ok(CaseErrors::default());
+    }
+    let front = front_error(
+        &table.series("x_front"),
+        reference.column_width,
+        reference.gravity,
+        reference.tank_width,
+    );
+    Ok(front.map(|e| e.case_errors()).unwrap_or_default())
+}
+
+/// RMS of `a − b` at b's sample times (a linearly interpolated) for t ≤ t_max.
+pub fn rms_difference(a: &[(f64, f64)], b: &[(f64, f64)], t_max: f64) -> Option<f64> {
+    let mut sum = 0.0;
+    let mut n = 0usize;
+    for &(t, vb) in b.iter().filter(|(t, _)| *t <= t_max + 1e-9) {
+        if let Some(va) = interpolate(a, t) {
+            sum += (va - vb) * (va - vb);
+            n += 1;
+        }
+    }
+    (n > 0).then(|| (sum / n as f64).sqrt())
+}
+
+/// The series' value at t, linear between samples; none outside it or across a gap of more
+/// than 0.05 s (empty cells).
+fn interpolate(series: &[(f64, f64)], t: f64) -> Option<f64> {
+    let k = series.partition_point(|(s, _)| *s < t);
+    if k < series.len() && (series[k].0 - t).abs() < 1e-9 {
+        return Some(series[k].1);
+    }
+    if k == 0 || k >= series.len() {
+        return None;
+    }
+    let ((t0, v0), (t1, v1)) = (series[k - 1], series[k]);
+    if t1 - t0 > 0.05 {
+        return None;
+    }
+    Some(v0 + (t - t0) / (t1 - t0) * (v1 - v0))
+}
+
+/// First time a 0/1 column is 1.
+pub fn first_contact(series: &[(f64, f64)]) -> Option<f64> {
+    series.iter().find(|(_, v)| *v >= 0.5).map(|(t, _)| *t)
 }
 
 #[cfg(test)]

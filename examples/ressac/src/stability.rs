@@ -4,8 +4,7 @@
 //! time, plus the warnings each run raised.
 
 use crate::metrics::GaugeTable;
-use crate::validate::scene_text as scene;
-use crate::validate::RESSAC_SET as RESSAC;
+use crate::scenes::scene_text;
 use crate::CliError;
 use serde_json::Value;
 use std::fmt::Write as _;
@@ -39,34 +38,65 @@ fn case(
 
 /// The cases; `quick` shortens the long ones.
 pub fn cases(quick: bool) -> Vec<StabilityCase> {
-    let a = 0.146;
-    let still_end = if quick {
-        "run.end_time=2.0"
-    } else {
-        "run.end_time=10.0"
-    };
-    fn db<'a>(extra: &[&'a str]) -> Vec<&'a str> {
-        let mut o: Vec<&'a str> = vec![
-            "resolution.spacing=0.0073",
-            "run.end_time=0.6",
-            "output.vtk_interval=0",
-        ];
-        o.extend_from_slice(extra);
-        o
+    let mut list = still_water_cases(quick);
+    list.extend(stiff_eos_cases());
+    list.extend(scale_cases());
+    list.extend(violent_sloshing_cases(quick));
+    list.extend(stabilisation_cases());
+    list.extend(time_step_and_resolution_cases(quick));
+    // Ressac's recommended set on the cases that stress stabilisation.
+    for base in ["violent_sloshing", "no_stabilisation"] {
+        if let Some(c) = list.iter().find(|c| c.name == base) {
+            let mut overrides = c.overrides.clone();
+            overrides.extend(recommended_set());
+            if base == "no_stabilisation" {
+                overrides.push("viscosity.type=\"None\"".into());
+            }
+            list.push(StabilityCase {
+                name: format!("{base}_ressac_set"),
+                purpose: "the same with Ressac's default plugin set",
+                scene: c.scene,
+                overrides,
+            });
+        }
     }
+    list
+}
+
+fn recommended_set() -> Vec<String> {
+    crate::recommended_set().expect("the embedded recommended set parses")
+}
+
+/// The dam break at a/20 to 0.6 s without VTK output, then `extra`.
+fn dam_break_a20<'a>(extra: &[&'a str]) -> Vec<&'a str> {
+    let mut overrides = vec![
+        "resolution.spacing=0.0073",
+        "run.end_time=0.6",
+        "output.vtk_interval=0",
+    ];
+    overrides.extend_from_slice(extra);
+    overrides
+}
+
+/// The sloshing tank at rest (2 s in quick mode, else 10 s) with the wall model `wall`.
+fn still_water_cases(quick: bool) -> Vec<StabilityCase> {
     let still = |wall: &str, extra: &[&str]| -> Vec<String> {
-        let mut o: Vec<String> = [
+        let mut overrides: Vec<String> = [
             "tank.motion.terms=[]",
-            still_end,
+            if quick {
+                "run.end_time=2.0"
+            } else {
+                "run.end_time=10.0"
+            },
             "output.vtk_interval=0",
             "output.surface_times=[]",
         ]
         .iter()
         .map(|s| s.to_string())
         .collect();
-        o.push(format!("wall.type=\"{wall}\""));
-        o.extend(extra.iter().map(|s| s.to_string()));
-        o
+        overrides.push(format!("wall.type=\"{wall}\""));
+        overrides.extend(extra.iter().map(|s| s.to_string()));
+        overrides
     };
     let mut list = Vec::new();
     for (name, wall) in [
@@ -82,7 +112,7 @@ pub fn cases(quick: bool) -> Vec<StabilityCase> {
         });
     }
     let mut ressac_still = still("GeneralisedWall", &[]);
-    ressac_still.extend(RESSAC.iter().map(|s| s.to_string()));
+    ressac_still.extend(recommended_set());
     list.push(StabilityCase {
         name: "still_water_ressac_set".into(),
         purpose: "sloshing tank at rest, Ressac's default set",
@@ -95,58 +125,79 @@ pub fn cases(quick: bool) -> Vec<StabilityCase> {
         scene: "sloshing.toml",
         overrides: still("DynamicBoundary", &["integrator.type=\"Symplectic\""]),
     });
+    list
+}
+
+/// The dam break with stiffer and softer equations of state.
+fn stiff_eos_cases() -> Vec<StabilityCase> {
+    let mut list = Vec::new();
     for factor in [10, 20, 40, 80] {
-        let f = format!("physics.sound_speed_factor={factor}");
-        let mut o = db(&[]);
-        o.push(&f);
-        list.push(StabilityCase {
-            name: format!("stiff_eos_c0_{factor}"),
-            purpose: "dam break with a stiff EOS: bounded, same front",
-            scene: "dam_break.toml",
-            overrides: o.iter().map(|s| s.to_string()).collect(),
-        });
+        let factor_override = format!("physics.sound_speed_factor={factor}");
+        list.push(case(
+            format!("stiff_eos_c0_{factor}"),
+            "dam break with a stiff EOS: bounded, same front",
+            "dam_break.toml",
+            &dam_break_a20(&[&factor_override]),
+        ));
     }
     list.push(case(
         "soft_eos_c0_3",
         "c0 = 3 sqrt(g 2a): must warn that density varies by more than 1 %",
         "dam_break.toml",
-        &db(&["physics.sound_speed_factor=3"]),
+        &dam_break_a20(&["physics.sound_speed_factor=3"]),
     ));
-    list.push(case(
-        "scale_small",
-        "Froude similarity, a = 0.146 m, a/20",
-        "dam_break.toml",
-        &[
-            "resolution.spacing=0.0073",
-            "run.end_time=0.3",
-            "output.vtk_interval=0",
-            "output.surface_times=[]",
-        ],
-    ));
-    list.push(case(
-        "scale_large",
-        "Froude similarity, a = 14.6 m, a/20 (times scale by 10)",
-        "dam_break.toml",
-        &[
-            "resolution.spacing=0.73",
-            "run.end_time=3.0",
-            "run.gauge_interval=0.1",
-            "tank.size=[58.4, 58.4]",
-            "fluid.0.max=[14.6, 29.2]",
-            "gauges.0.max_height=7.3",
-            "gauges.0.stop_at=58.4",
-            "gauges.2.x=58.4",
-            "gauges.3.trigger_x=57.0",
-            "output.vtk_interval=0",
-            "output.surface_times=[]",
-        ],
-    ));
-    list.push(case("violent_sloshing", "case 1 with A × 4: repeated roof impacts", "sloshing.toml", &["tank.motion.terms=[{ amplitude = 0.03, frequency = 1.598 }, { amplitude = -0.03, frequency = 1.307 }]", if quick { "run.end_time=2.5" } else { "run.end_time=4.0" }, "output.vtk_interval=0"]));
-    let violent = list
-        .iter()
-        .find(|c| c.name == "violent_sloshing")
-        .map(|c| c.overrides.clone())
-        .unwrap_or_default();
+    list
+}
+
+/// The dam break at a = 0.146 m and at a hundred times that size (Froude similarity).
+fn scale_cases() -> Vec<StabilityCase> {
+    vec![
+        case(
+            "scale_small",
+            "Froude similarity, a = 0.146 m, a/20",
+            "dam_break.toml",
+            &[
+                "resolution.spacing=0.0073",
+                "run.end_time=0.3",
+                "output.vtk_interval=0",
+                "output.surface_times=[]",
+            ],
+        ),
+        case(
+            "scale_large",
+            "Froude similarity, a = 14.6 m, a/20 (times scale by 10)",
+            "dam_break.toml",
+            &[
+                "resolution.spacing=0.73",
+                "run.end_time=3.0",
+                "run.gauge_interval=0.1",
+                "tank.size=[58.4, 58.4]",
+                "fluid.0.max=[14.6, 29.2]",
+                "gauges.0.max_height=7.3",
+                "gauges.0.stop_at=58.4",
+                "gauges.2.x=58.4",
+                "gauges.3.trigger_x=57.0",
+                "output.vtk_interval=0",
+                "output.surface_times=[]",
+            ],
+        ),
+    ]
+}
+
+/// Case 1 with four times the amplitude, with the paper's scheme alone and with each
+/// stabilisation added.
+fn violent_sloshing_cases(quick: bool) -> Vec<StabilityCase> {
+    let violent = [
+        "tank.motion.terms=[{ amplitude = 0.03, frequency = 1.598 }, { amplitude = -0.03, frequency = 1.307 }]",
+        if quick { "run.end_time=2.5" } else { "run.end_time=4.0" },
+        "output.vtk_interval=0",
+    ];
+    let mut list = vec![case(
+        "violent_sloshing",
+        "case 1 with A × 4: repeated roof impacts",
+        "sloshing.toml",
+        &violent,
+    )];
     for (name, purpose, extra) in [
         (
             "violent_sloshing_plus_diffusion",
@@ -170,108 +221,100 @@ pub fn cases(quick: bool) -> Vec<StabilityCase> {
             &["particle_shifting.type=\"Fickian\""][..],
         ),
     ] {
-        let mut o = violent.clone();
-        o.extend(extra.iter().map(|s| s.to_string()));
-        list.push(StabilityCase {
-            name: name.into(),
+        list.push(case(
+            name,
             purpose,
-            scene: "sloshing.toml",
-            overrides: o,
-        });
+            "sloshing.toml",
+            &[&violent[..], extra].concat(),
+        ));
     }
-    list.push(case(
-        "no_stabilisation",
-        "no artificial viscosity, no density diffusion",
-        "dam_break.toml",
-        &db(&["viscosity.type=\"None\""]),
-    ));
-    list.push(case(
-        "no_stabilisation_plus_viscosity",
-        "the same with artificial viscosity α = 0.1 back",
-        "dam_break.toml",
-        &db(&[]),
-    ));
-    list.push(case(
-        "no_stabilisation_plus_diffusion",
-        "the same with δ-SPH density diffusion only",
-        "dam_break.toml",
-        &db(&[
-            "viscosity.type=\"None\"",
-            "density_diffusion.type=\"MolteniColagrossi\"",
-            "density_diffusion.delta=0.1",
-        ]),
-    ));
-    list.push(case(
-        "no_stabilisation_plus_shifting",
-        "the same with Fickian particle shifting only",
-        "dam_break.toml",
-        &db(&[
-            "viscosity.type=\"None\"",
-            "particle_shifting.type=\"Fickian\"",
-        ]),
-    ));
-    list.push(case(
-        "no_stabilisation_plus_shepard",
-        "the same with a Shepard density filter every 30 steps only",
-        "dam_break.toml",
-        &db(&[
-            "viscosity.type=\"None\"",
-            "density_filter.type=\"Shepard\"",
-            "density_filter.interval=30",
-        ]),
-    ));
+    list
+}
+
+/// The dam break without artificial viscosity or density diffusion, then with each
+/// stabilisation alone.
+fn stabilisation_cases() -> Vec<StabilityCase> {
+    let no_viscosity = "viscosity.type=\"None\"";
+    [
+        (
+            "no_stabilisation",
+            "no artificial viscosity, no density diffusion",
+            &[no_viscosity][..],
+        ),
+        (
+            "no_stabilisation_plus_viscosity",
+            "the same with artificial viscosity α = 0.1 back",
+            &[][..],
+        ),
+        (
+            "no_stabilisation_plus_diffusion",
+            "the same with δ-SPH density diffusion only",
+            &[
+                no_viscosity,
+                "density_diffusion.type=\"MolteniColagrossi\"",
+                "density_diffusion.delta=0.1",
+            ][..],
+        ),
+        (
+            "no_stabilisation_plus_shifting",
+            "the same with Fickian particle shifting only",
+            &[no_viscosity, "particle_shifting.type=\"Fickian\""][..],
+        ),
+        (
+            "no_stabilisation_plus_shepard",
+            "the same with a Shepard density filter every 30 steps only",
+            &[
+                no_viscosity,
+                "density_filter.type=\"Shepard\"",
+                "density_filter.interval=30",
+            ][..],
+        ),
+    ]
+    .into_iter()
+    .map(|(name, purpose, extra)| case(name, purpose, "dam_break.toml", &dam_break_a20(extra)))
+    .collect()
+}
+
+/// A fixed time step above the CFL limit, and the coarsest and finest resolutions.
+fn time_step_and_resolution_cases(quick: bool) -> Vec<StabilityCase> {
     // dt = 2 h / c0: twice the acoustic CFL limit (CFL number 1).
+    let a = 0.146;
     let h = 1.3 * 0.0073;
     let c0 = 10.0 * (9.81f64 * 2.0 * a).sqrt();
     let fixed = format!("run.fixed_time_step={}", 2.0 * h / c0);
-    list.push(StabilityCase {
-        name: "time_step_twice_cfl".into(),
-        purpose: "a fixed dt of twice the CFL limit h/c0",
-        scene: "dam_break.toml",
-        overrides: db(&[&fixed]).iter().map(|s| s.to_string()).collect(),
-    });
-    list.push(case(
-        "resolution_5_across",
-        "5 particles across the column: must warn",
-        "dam_break.toml",
-        &[
-            "resolution.spacing=0.0292",
-            "run.end_time=0.6",
-            "output.vtk_interval=0",
-        ],
-    ));
-    list.push(case(
-        "resolution_160_across",
-        "160 particles across the column",
-        "dam_break.toml",
-        &[
-            "resolution.spacing=0.0009125",
-            if quick {
-                "run.end_time=0.03"
-            } else {
-                "run.end_time=0.15"
-            },
-            "output.vtk_interval=0",
-            "output.surface_times=[]",
-        ],
-    ));
-    // Ressac's default set on the cases that stress stabilisation.
-    for base in ["violent_sloshing", "no_stabilisation"] {
-        if let Some(c) = list.iter().find(|c| c.name == base) {
-            let mut o = c.overrides.clone();
-            o.extend(RESSAC.iter().map(|s| s.to_string()));
-            if base == "no_stabilisation" {
-                o.push("viscosity.type=\"None\"".into());
-            }
-            list.push(StabilityCase {
-                name: format!("{base}_ressac_set"),
-                purpose: "the same with Ressac's default plugin set",
-                scene: c.scene,
-                overrides: o,
-            });
-        }
-    }
-    list
+    vec![
+        case(
+            "time_step_twice_cfl",
+            "a fixed dt of twice the CFL limit h/c0",
+            "dam_break.toml",
+            &dam_break_a20(&[&fixed]),
+        ),
+        case(
+            "resolution_5_across",
+            "5 particles across the column: must warn",
+            "dam_break.toml",
+            &[
+                "resolution.spacing=0.0292",
+                "run.end_time=0.6",
+                "output.vtk_interval=0",
+            ],
+        ),
+        case(
+            "resolution_160_across",
+            "160 particles across the column",
+            "dam_break.toml",
+            &[
+                "resolution.spacing=0.0009125",
+                if quick {
+                    "run.end_time=0.03"
+                } else {
+                    "run.end_time=0.15"
+                },
+                "output.vtk_interval=0",
+                "output.surface_times=[]",
+            ],
+        ),
+    ]
 }
 
 /// The Froude-similarity check: max |Z_small(T) − Z_large(T)| over common T.
@@ -357,8 +400,14 @@ pub fn run_cases(
     for (k, c) in list.iter().enumerate() {
         on_start(k, list.len(), &c.name);
         let dir = out.join(&c.name);
-        let (summary, failure) =
-            crate::run_or_reuse(c.scene, scene(c.scene), &c.overrides, &dir, reuse, progress)?;
+        let (summary, failure) = crate::run_or_reuse(
+            c.scene,
+            scene_text(c.scene),
+            &c.overrides,
+            &dir,
+            reuse,
+            progress,
+        )?;
         let outcome = match &failure {
             None => "completed".to_string(),
             Some(e) => format!("stopped: {}", e.replace('|', "/")),

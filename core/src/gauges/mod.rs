@@ -1,0 +1,122 @@
+//! Gauges: measurements written to `gauges.csv` at a fixed interval.
+//!
+//! Every gauge is a scene object (`[[gauges]] type = "SurfaceHeight"`) with the name of its
+//! column. How each one measures is stated on its type, so that a result can be compared with
+//! another code's. Positions are taken in the tank frame (the tank's displacement is removed).
+
+mod levels;
+mod probes;
+mod surface;
+mod table;
+mod totals;
+
+pub use levels::{ReturnFront, RoofContact, SurfaceHeight, SurgeFront, WaterLevel};
+pub use probes::PressureProbe;
+pub use surface::free_surface_points;
+pub use table::GaugeTable;
+pub use totals::{KineticEnergy, MaxSpeed, TotalMass};
+
+use crate::error::SceneError;
+use crate::neighbours::CellGrid;
+use crate::particles::Particles;
+use crate::vector::Vector;
+use glam::{DVec2, DVec3};
+use std::fmt::Debug;
+
+/// What a gauge can read.
+pub struct GaugeView<'a, V: Vector> {
+    /// Simulated time, s.
+    pub time: f64,
+    /// The particles.
+    pub particles: &'a Particles<V>,
+    /// The neighbour grid (valid for the current particle order).
+    pub grid: &'a CellGrid,
+    /// Initial particle spacing, m.
+    pub spacing: f64,
+    /// Kernel support radius, m.
+    pub support_radius: f64,
+    /// Kernel `W(r)`.
+    pub kernel: &'a dyn Fn(f64) -> f64,
+    /// Tank inner size.
+    pub tank_size: V,
+    /// Whether the tank has a roof.
+    pub tank_roof: bool,
+    /// Current tank displacement X(t) (zero in the tank frame or without motion).
+    pub tank_displacement: V,
+    /// Reference density ρ0.
+    pub reference_density: f64,
+    /// Gravity.
+    pub gravity: V,
+}
+
+impl<V: Vector> GaugeView<'_, V> {
+    /// Position of fluid particle i in the tank frame.
+    pub fn tank_position(&self, i: usize) -> V {
+        self.particles.position[i] - self.tank_displacement
+    }
+}
+
+/// A gauge at run time.
+pub trait Gauge<V: Vector>: Send {
+    /// Checks the gauge's parameters against the scene's dimension, before any computation
+    /// (the error names the field).
+    fn validate(&self, _dimension: usize) -> Result<(), SceneError> {
+        Ok(())
+    }
+    /// Measures; `None` when the quantity does not exist at this time (empty CSV cell).
+    fn measure(&mut self, view: &GaugeView<V>) -> Option<f64>;
+}
+
+/// A gauge named in a scene file. [`gauge_plugin!`](crate::gauge_plugin) writes it for a
+/// [`Gauge`] type with a `name` field.
+#[typetag::serde(tag = "type")]
+pub trait GaugePlugin: Debug + Send + Sync {
+    /// Column name in `gauges.csv`.
+    fn column(&self) -> &str;
+    /// Checks the gauge's parameters against the dimension.
+    fn validate(&self, _dimension: usize) -> Result<(), SceneError> {
+        Ok(())
+    }
+    /// The 2D gauge.
+    fn build_2d(&self) -> Box<dyn Gauge<DVec2>>;
+    /// The 3D gauge.
+    fn build_3d(&self) -> Box<dyn Gauge<DVec3>>;
+}
+
+/// `Ok` for a finite value, otherwise an error naming `gauges.<gauge>.<field>`.
+pub(crate) fn finite(gauge: &str, field: &str, value: f64) -> Result<(), SceneError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(SceneError::invalid(
+            format!("gauges.{gauge}.{field}"),
+            value,
+            "must be a finite number",
+        ))
+    }
+}
+
+/// Registers a [`Gauge`] type under a scene name, in 2D and 3D: `gauge_plugin!(MyGauge,
+/// "MyGauge");`. The type must be `Clone + Serialize + Deserialize`, have a `name: String`
+/// field (its column in `gauges.csv`) and be a `Gauge<V>` for every dimension; its
+/// [`Gauge::validate`] runs when the scene is read.
+#[macro_export]
+macro_rules! gauge_plugin {
+    ($type:ty, $name:literal) => {
+        #[typetag::serde(name = $name)]
+        impl $crate::gauges::GaugePlugin for $type {
+            fn column(&self) -> &str {
+                &self.name
+            }
+            fn validate(&self, dimension: usize) -> Result<(), $crate::SceneError> {
+                <Self as $crate::gauges::Gauge<$crate::DVec2>>::validate(self, dimension)
+            }
+            fn build_2d(&self) -> Box<dyn $crate::gauges::Gauge<$crate::DVec2>> {
+                Box::new(self.clone())
+            }
+            fn build_3d(&self) -> Box<dyn $crate::gauges::Gauge<$crate::DVec3>> {
+                Box::new(self.clone())
+            }
+        }
+    };
+}

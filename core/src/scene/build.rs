@@ -1,0 +1,245 @@
+//! From a validated scene to a [`Simulation`]: the physical parameters resolved once
+//! ([`ResolvedParameters`], of which the interaction pass and the simulation take their
+//! views), the neighbour grid sized for the tank and its motion, and the plugins' run-time
+//! copies.
+
+use super::{motion_reach, Scene};
+use crate::eos::EosReference;
+use crate::error::SceneError;
+use crate::force::{ExtraPairPass, ForceModel, ForceSpec, PairPassContext, PairPassPlugin};
+use crate::neighbours::CellGrid;
+use crate::plugin::KernelPlugin;
+use crate::simulation::{MotionFrame, SimParameters, Simulation, SphSystem};
+use crate::vector::Vector;
+use crate::wall::{WallModel, WallPlugin};
+use glam::{DVec2, DVec3};
+use serde::{Deserialize, Serialize};
+
+/// The physical parameters of a scene, derived once from its sections: what the
+/// interaction pass ([`ForceSpec`]), the equation of state ([`EosReference`]) and the
+/// simulation ([`SimParameters`]) share.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ResolvedParameters {
+    /// Space dimension.
+    pub dimension: usize,
+    /// Initial particle spacing dx, m.
+    pub spacing: f64,
+    /// Smoothing length h, m.
+    pub smoothing_length: f64,
+    /// Rest density ρ0, kg/m³.
+    pub density: f64,
+    /// Reference sound speed c0, m/s.
+    pub sound_speed: f64,
+    /// Kinematic viscosity ν, m²/s.
+    pub kinematic_viscosity: f64,
+    /// Gravity, m/s².
+    pub gravity: Vec<f64>,
+}
+
+impl ResolvedParameters {
+    /// The reference state of the equation of state.
+    pub fn eos_reference(&self) -> EosReference {
+        EosReference {
+            density: self.density,
+            sound_speed: self.sound_speed,
+        }
+    }
+}
+
+impl Scene {
+    /// The scene's physical parameters, resolved (c0 from its factor, h from h/dx).
+    pub fn resolved(&self) -> ResolvedParameters {
+        ResolvedParameters {
+            dimension: self.dimension,
+            spacing: self.resolution.spacing,
+            smoothing_length: self.smoothing_length(),
+            density: self.physics.density,
+            sound_speed: self.sound_speed(),
+            kinematic_viscosity: self.physics.kinematic_viscosity,
+            gravity: self.physics.gravity.clone(),
+        }
+    }
+
+    /// The EOS reference state of this scene.
+    pub fn eos_reference(&self) -> EosReference {
+        self.resolved().eos_reference()
+    }
+
+    /// The interaction-pass parameters.
+    pub fn force_spec(&self) -> ForceSpec {
+        ForceSpec::new(&self.resolved(), self.viscosity, self.density_diffusion)
+    }
+
+    /// Builds the 2D simulation. The scene must have `dimension = 2` and be validated
+    /// ([`Scene::from_toml`] and [`Scene::from_document`] validate).
+    pub fn build_2d(&self) -> Result<Simulation<DVec2>, SceneError> {
+        self.build::<DVec2>()
+    }
+
+    /// Builds the 3D simulation. The scene must have `dimension = 3` and be validated.
+    pub fn build_3d(&self) -> Result<Simulation<DVec3>, SceneError> {
+        self.build::<DVec3>()
+    }
+
+    /// The plugins of this scene for dimension `V`, then the simulation.
+    fn build<V: PluginDimension>(&self) -> Result<Simulation<V>, SceneError> {
+        let spec = self.force_spec();
+        let force = V::force_model(&*self.kernel, &spec);
+        let wall = V::wall_model(&*self.wall)?;
+        let context = PairPassContext {
+            spec: &spec,
+            kernel: &*self.kernel,
+            boundary_in_sums: wall.boundary_in_sums(),
+        };
+        let passes = self
+            .pair_passes
+            .iter()
+            .map(|p| V::pair_pass(&**p, &context))
+            .collect::<Result<_, _>>()?;
+        self.build_with(force, wall, passes)
+    }
+
+    fn build_with<V: Vector>(
+        &self,
+        force: Box<dyn ForceModel<V>>,
+        wall: Box<dyn WallModel<V>>,
+        extra_passes: Vec<Box<dyn ExtraPairPass<V>>>,
+    ) -> Result<Simulation<V>, SceneError> {
+        if self.dimension != V::DIM {
+            return Err(SceneError::invalid(
+                "dimension",
+                self.dimension,
+                format!("this build is for {}D", V::DIM),
+            ));
+        }
+        // The scene's law was calibrated by `validate`; the run takes a copy.
+        let eos = self.eos.clone_box();
+        let integrator = self.integrator.clone_box();
+        let motion = self.tank.motion.as_ref().map(|m| m.clone_box());
+        let mut particles = self.generate_particles::<V>(
+            &*eos,
+            motion.is_some() && self.tank.frame == MotionFrame::MovingWalls,
+        );
+        let initial_velocity = match (&motion, self.tank.frame) {
+            (Some(m), MotionFrame::TankFrame) => -V::from_slice(&m.velocity(1e-12)),
+            _ => V::ZERO,
+        };
+        for v in &mut particles.velocity[..particles.fluid_count] {
+            *v = initial_velocity;
+        }
+        let grid = self.neighbour_grid::<V>(force.support_radius());
+        let resolved = self.resolved();
+        let pass_viscosity = extra_passes
+            .iter()
+            .map(|p| p.time_step_viscosity())
+            .fold(0.0, f64::max);
+        let parameters = SimParameters {
+            spacing: resolved.spacing,
+            smoothing_length: resolved.smoothing_length,
+            reference_density: resolved.density,
+            reference_sound_speed: resolved.sound_speed,
+            gravity: resolved.gravity.clone(),
+            viscous_time_step_viscosity: self
+                .viscosity
+                .time_step_viscosity(resolved.kinematic_viscosity)
+                .max(pass_viscosity),
+            cfl: self.run.cfl,
+            fixed_time_step: self.run.fixed_time_step,
+            density_band: self.run.density_band,
+            density_filter: self.density_filter,
+            particle_shifting: self.particle_shifting,
+        };
+        let mut system = SphSystem::new(
+            particles,
+            grid,
+            force,
+            eos,
+            wall,
+            motion,
+            self.tank.frame,
+            parameters,
+        );
+        system.extra_passes = extra_passes;
+        Simulation::new(system, integrator).map_err(|e| SceneError::Plugin {
+            plugin: "initial state".into(),
+            reason: e.to_string(),
+        })
+    }
+
+    /// The neighbour grid: the tank with its wall layers and a kernel support around it, 50 %
+    /// headroom above an open tank for splashes, widened by the motion's reach.
+    fn neighbour_grid<V: Vector>(&self, support: f64) -> CellGrid {
+        let dx = self.resolution.spacing;
+        let layers = self.wall_layers() as f64;
+        let margin = V::from_fn(|_| (layers + 2.0) * dx + support);
+        let mut upper = V::from_slice(&self.tank.size);
+        if !self.tank.roof {
+            let axis = V::DIM - 1;
+            upper = V::from_fn(|a| {
+                if a == axis {
+                    upper.component(a) * 1.5
+                } else {
+                    upper.component(a)
+                }
+            });
+        }
+        let reach = self
+            .tank
+            .motion
+            .as_ref()
+            .map_or(0.0, |m| motion_reach(&**m, self.run.end_time));
+        let reach = V::from_fn(|_| reach);
+        CellGrid::new(-margin - reach, upper + margin + reach, support * 1.05)
+    }
+}
+
+/// The dimension-specific constructors of the plugin traits (each has a 2D and a 3D method),
+/// so that one generic build serves both dimensions.
+trait PluginDimension: Vector {
+    fn force_model(kernel: &dyn KernelPlugin, spec: &ForceSpec) -> Box<dyn ForceModel<Self>>;
+    fn wall_model(wall: &dyn WallPlugin) -> Result<Box<dyn WallModel<Self>>, SceneError>;
+    fn pair_pass(
+        pass: &dyn PairPassPlugin,
+        context: &PairPassContext,
+    ) -> Result<Box<dyn ExtraPairPass<Self>>, SceneError>;
+}
+
+impl PluginDimension for DVec2 {
+    fn force_model(kernel: &dyn KernelPlugin, spec: &ForceSpec) -> Box<dyn ForceModel<Self>> {
+        kernel.force_model_2d(spec)
+    }
+    fn wall_model(wall: &dyn WallPlugin) -> Result<Box<dyn WallModel<Self>>, SceneError> {
+        wall.build_2d()
+    }
+    fn pair_pass(
+        pass: &dyn PairPassPlugin,
+        context: &PairPassContext,
+    ) -> Result<Box<dyn ExtraPairPass<Self>>, SceneError> {
+        pass.build_2d(context)
+    }
+}
+
+impl PluginDimension for DVec3 {
+    fn force_model(kernel: &dyn KernelPlugin, spec: &ForceSpec) -> Box<dyn ForceModel<Self>> {
+        kernel.force_model_3d(spec)
+    }
+    fn wall_model(wall: &dyn WallPlugin) -> Result<Box<dyn WallModel<Self>>, SceneError> {
+        wall.build_3d()
+    }
+    fn pair_pass(
+        pass: &dyn PairPassPlugin,
+        context: &PairPassContext,
+    ) -> Result<Box<dyn ExtraPairPass<Self>>, SceneError> {
+        pass.build_3d(context)
+    }
+}
+
+/// A fresh copy of a serialisable plugin object, through its scene form (for a plugin that
+/// is not `Clone`; Ressac's own plugin traits copy with `clone_box`).
+pub fn clone_via_json<T: ?Sized + Serialize>(value: &T) -> Result<Box<T>, SceneError>
+where
+    Box<T>: for<'de> Deserialize<'de>,
+{
+    let json = serde_json::to_value(value).map_err(|e| SceneError::Parse(e.to_string()))?;
+    serde_json::from_value(json).map_err(|e| SceneError::Parse(e.to_string()))
+}

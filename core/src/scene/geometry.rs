@@ -1,0 +1,165 @@
+//! Scene geometry: the particle lattices of water blocks, tank walls and obstacles (with
+//! their hydrostatic initial state), and box and motion extents.
+
+use super::{Block, Scene};
+use crate::eos::EquationOfState;
+use crate::motion::Motion;
+use crate::particles::{Particles, FLUID_BODY};
+use crate::vector::Vector;
+
+impl Scene {
+    /// Fluid particles on a lattice that fills each water block exactly (spacing within a few
+    /// per cent of dx on each axis), with hydrostatic
+    /// pressure below the block's top and density from the inverse EOS (mass ρ dx^d); wall
+    /// particles in `wall_layers` layers outside the tank's inner box and filling the
+    /// obstacles.
+    pub fn generate_particles<V: Vector>(
+        &self,
+        eos: &dyn EquationOfState,
+        tank_moves: bool,
+    ) -> Particles<V> {
+        let dx = self.resolution.spacing;
+        let d = V::DIM;
+        let up = d - 1;
+        let g = self.gravity_magnitude();
+        let rho0 = self.physics.density;
+        let volume = dx.powi(d as i32);
+        let mut particles = Particles::default();
+        for block in &self.fluid {
+            let top = block.max[up];
+            let mut points = Vec::new();
+            let cell = fitted_lattice(&block.min, &block.max, dx, |x: V| points.push(x));
+            for x in points {
+                let p = rho0 * g * (top - x.vertical());
+                let rho = eos.density(p);
+                particles.push(x, V::ZERO, rho, rho * cell, FLUID_BODY);
+            }
+        }
+        // Hydrostatic density of a wall particle: below the top of the nearest water column.
+        let water_top = |x: V| -> f64 {
+            let mut best = (f64::INFINITY, 0.0);
+            for b in &self.fluid {
+                let mut dist: f64 = 0.0;
+                for a in 0..up {
+                    let c = x.component(a);
+                    dist = dist.max((b.min[a] - c).max(c - b.max[a]).max(0.0));
+                }
+                if dist < best.0 {
+                    best = (dist, b.max[up]);
+                }
+            }
+            best.1
+        };
+        let wall_density = |x: V| -> f64 {
+            let depth = water_top(x) - x.vertical();
+            if depth > 0.0 {
+                eos.density(rho0 * g * depth)
+            } else {
+                rho0
+            }
+        };
+        let axes = self.wall_axes(V::DIM);
+        let total: usize = axes.iter().map(Vec::len).product();
+        for flat in 0..total {
+            let mut rest = flat;
+            let mut outside = false;
+            let x = V::from_fn(|a| {
+                let (coordinate, out) = axes[a][rest % axes[a].len()];
+                rest /= axes[a].len();
+                outside |= out;
+                coordinate
+            });
+            if outside {
+                particles.push(x, V::ZERO, wall_density(x), rho0 * volume, 0);
+            }
+        }
+        for (k, block) in self.obstacles.iter().enumerate() {
+            let mut points = Vec::new();
+            let cell = fitted_lattice(&block.min, &block.max, dx, |x: V| points.push(x));
+            for x in points {
+                particles.push(x, V::ZERO, wall_density(x), rho0 * cell, 1 + k as u16);
+            }
+        }
+        if tank_moves {
+            particles.anchor = particles.position[particles.fluid_count..].to_vec();
+        }
+        particles
+    }
+
+    /// The wall lattice's coordinates per axis, each marked whether it lies outside the
+    /// tank: `layers` coordinates outside each face at (k + ½) dx and the interior
+    /// coordinates of a lattice fitted to the tank. Every combination with at least one
+    /// outside coordinate is a wall particle (no layers above an open top).
+    fn wall_axes(&self, d: usize) -> Vec<Vec<(f64, bool)>> {
+        let dx = self.resolution.spacing;
+        let up = d - 1;
+        let layers = self.wall_layers();
+        let size = &self.tank.size;
+        (0..d)
+            .map(|a| {
+                let count = (size[a] / dx).round().max(1.0) as usize;
+                let step = size[a] / count as f64;
+                let mut c: Vec<(f64, bool)> = (0..layers)
+                    .rev()
+                    .map(|k| (-(k as f64 + 0.5) * dx, true))
+                    .collect();
+                c.extend((0..count).map(|k| ((k as f64 + 0.5) * step, false)));
+                if a != up || self.tank.roof {
+                    c.extend((0..layers).map(|k| (size[a] + (k as f64 + 0.5) * dx, true)));
+                }
+                c
+            })
+            .collect()
+    }
+}
+
+/// A lattice that fills the box exactly: `round(extent / dx)` points per axis at the
+/// spacing `extent / count` (within a few per cent of dx), so a water block has exactly
+/// its depth. Returns the cell volume.
+fn fitted_lattice<V: Vector>(min: &[f64], max: &[f64], dx: f64, visit: impl FnMut(V)) -> f64 {
+    let d = V::DIM;
+    let counts: Vec<usize> = (0..d)
+        .map(|a| ((max[a] - min[a]) / dx).round().max(1.0) as usize)
+        .collect();
+    let spacing: Vec<f64> = (0..d)
+        .map(|a| (max[a] - min[a]) / counts[a] as f64)
+        .collect();
+    lattice_with(min, &counts, &spacing, visit);
+    spacing.iter().product()
+}
+
+fn lattice_with<V: Vector>(
+    min: &[f64],
+    counts: &[usize],
+    spacing: &[f64],
+    mut visit: impl FnMut(V),
+) {
+    let total: usize = counts.iter().product();
+    for flat in 0..total {
+        let mut rest = flat;
+        let x = V::from_fn(|a| {
+            let k = rest % counts[a];
+            rest /= counts[a];
+            min[a] + (k as f64 + 0.5) * spacing[a]
+        });
+        visit(x);
+    }
+}
+
+pub(crate) fn boxes_overlap(a: &Block, b: &Block) -> bool {
+    a.min
+        .iter()
+        .zip(&a.max)
+        .zip(b.min.iter().zip(&b.max))
+        .all(|((a0, a1), (b0, b1))| a0 < b1 && b0 < a1)
+}
+
+/// Largest displacement of a motion over [0, end], sampled.
+pub fn motion_reach(motion: &dyn Motion, end: f64) -> f64 {
+    (0..=2000)
+        .map(|k| {
+            let d = motion.displacement(end * k as f64 / 2000.0);
+            d.iter().map(|x| x.abs()).fold(0.0, f64::max)
+        })
+        .fold(0.0, f64::max)
+}

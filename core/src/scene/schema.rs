@@ -1,0 +1,365 @@
+//! The sections of a scene file (`[physics]`, `[resolution]`, `[tank]`, `[[fluid]]`,
+//! `[run]`, `[output]`), each with its defaults and the checks of its values beside it.
+
+use crate::error::SceneError;
+use crate::motion::Motion;
+use crate::simulation::MotionFrame;
+use serde::{Deserialize, Serialize};
+
+/// `Ok` for a positive finite number, otherwise an error naming `field` and the value.
+pub(crate) fn check_positive(field: &str, v: f64) -> Result<(), SceneError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(SceneError::invalid(
+            field,
+            v,
+            "must be a positive finite number",
+        ))
+    }
+}
+
+/// `Ok` for a vector of `d` finite components.
+pub(crate) fn check_vector(field: &str, v: &[f64], d: usize) -> Result<(), SceneError> {
+    if v.len() != d {
+        return Err(SceneError::invalid(
+            field,
+            format!("{v:?}"),
+            format!("needs {d} components (dimension = {d})"),
+        ));
+    }
+    if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+        return Err(SceneError::invalid(
+            field,
+            format!("{v:?}"),
+            format!("component {x} is not finite"),
+        ));
+    }
+    Ok(())
+}
+
+/// `Ok` for zero or a positive finite number.
+pub(crate) fn check_non_negative(field: &str, v: f64) -> Result<(), SceneError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(SceneError::invalid(field, v, "must be zero or positive"))
+    }
+}
+
+/// Physical constants.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Physics {
+    /// Gravity vector, m/s² (one component per dimension).
+    pub gravity: Vec<f64>,
+    /// Rest density of the fluid ρ0, kg/m³.
+    pub density: f64,
+    /// Kinematic viscosity ν, m²/s.
+    pub kinematic_viscosity: f64,
+    /// Reference sound speed c0 in m/s; if absent, `sound_speed_factor · sqrt(g H)` with H
+    /// the tallest water block.
+    #[serde(default)]
+    pub sound_speed: Option<f64>,
+    /// Factor of `sqrt(g H)` giving c0 when `sound_speed` is absent (default 10: density
+    /// varies by about 1 %).
+    #[serde(default = "default_sound_speed_factor")]
+    pub sound_speed_factor: f64,
+}
+fn default_sound_speed_factor() -> f64 {
+    10.0
+}
+
+/// Particle spacing and smoothing length.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Resolution {
+    /// Initial particle spacing dx, m.
+    pub spacing: f64,
+    /// h / dx (default 1.3).
+    #[serde(default = "default_smoothing_ratio")]
+    pub smoothing_ratio: f64,
+    /// Layers of wall particles; default: enough to fill the kernel support.
+    #[serde(default)]
+    pub wall_layers: Option<usize>,
+}
+fn default_smoothing_ratio() -> f64 {
+    1.3
+}
+
+/// The tank: an open or closed box with its bottom-left corner at the origin.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tank {
+    /// Inner size in axis order, m. The last axis is the vertical (gravity points along it):
+    /// (length, height) in 2D, (length, width, height) in 3D.
+    pub size: Vec<f64>,
+    /// Whether the tank has a roof.
+    #[serde(default)]
+    pub roof: bool,
+    /// Prescribed motion of the tank.
+    #[serde(default)]
+    pub motion: Option<Box<dyn Motion>>,
+    /// How the motion enters: `"moving_walls"` or `"tank_frame"`.
+    #[serde(default)]
+    pub frame: MotionFrame,
+}
+
+/// An axis-aligned box.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Block {
+    /// Lower corner, m.
+    pub min: Vec<f64>,
+    /// Upper corner, m.
+    pub max: Vec<f64>,
+}
+
+/// Run control.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunControl {
+    /// End time, s.
+    pub end_time: f64,
+    /// CFL number (default 0.2).
+    #[serde(default = "default_cfl")]
+    pub cfl: f64,
+    /// Gauge interval, s (default 0.01).
+    #[serde(default = "default_gauge_interval")]
+    pub gauge_interval: f64,
+    /// Worker threads (default: all cores).
+    #[serde(default)]
+    pub threads: Option<usize>,
+    /// Whether idle worker threads poll for work instead of sleeping between the parallel
+    /// regions of a step (default true; see [`crate::parallel`]). Turn it off on a machine
+    /// shared with other jobs.
+    #[serde(default = "default_busy_workers")]
+    pub busy_workers: bool,
+    /// A fixed time step, s, instead of the adaptive one.
+    #[serde(default)]
+    pub fixed_time_step: Option<f64>,
+    /// Watchdog density band as a fraction of ρ0 (default 0.3).
+    #[serde(default = "default_density_band")]
+    pub density_band: f64,
+}
+fn default_cfl() -> f64 {
+    0.2
+}
+fn default_gauge_interval() -> f64 {
+    0.01
+}
+fn default_density_band() -> f64 {
+    0.3
+}
+fn default_busy_workers() -> bool {
+    true
+}
+
+/// Output files.
+#[derive(Clone, Debug, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Interval of VTK particle files, s (0 or absent: none).
+    #[serde(default)]
+    pub vtk_interval: f64,
+    /// Particle fields in the VTK files: any of `velocity`, `pressure`, `density`, `mass`,
+    /// `acceleration`, `id`, `body`.
+    #[serde(default)]
+    pub fields: Vec<String>,
+    /// Whether wall particles are written to the VTK files too.
+    #[serde(default)]
+    pub include_walls: bool,
+    /// Times of the free-surface profiles `surface_<t>.csv`, s.
+    #[serde(default)]
+    pub surface_times: Vec<f64>,
+    /// Also write the fluid particles' positions at each surface time, as `fluid_<t>.csv`
+    /// (`x,y`; each particle stands for a square of the particle spacing), for wet-region
+    /// comparisons with other runs.
+    #[serde(default)]
+    pub fluid_snapshots: bool,
+}
+
+/// The VTK fields a scene may ask for.
+pub const VTK_FIELDS: [&str; 7] = [
+    "velocity",
+    "pressure",
+    "density",
+    "mass",
+    "acceleration",
+    "id",
+    "body",
+];
+
+impl Physics {
+    /// Checks the constants for a scene of dimension `d`.
+    pub fn validate(&self, d: usize) -> Result<(), SceneError> {
+        check_vector("physics.gravity", &self.gravity, d)?;
+        check_positive("physics.density", self.density)?;
+        check_non_negative("physics.kinematic_viscosity", self.kinematic_viscosity)?;
+        if let Some(c) = self.sound_speed {
+            check_positive("physics.sound_speed", c)?;
+        }
+        check_positive("physics.sound_speed_factor", self.sound_speed_factor)
+    }
+
+    /// |g|.
+    pub fn gravity_magnitude(&self) -> f64 {
+        self.gravity.iter().map(|g| g * g).sum::<f64>().sqrt()
+    }
+}
+
+impl Resolution {
+    /// Checks dx, h/dx and the wall layers.
+    pub fn validate(&self) -> Result<(), SceneError> {
+        check_positive("resolution.spacing", self.spacing)?;
+        check_positive("resolution.smoothing_ratio", self.smoothing_ratio)?;
+        if !(0.5..=4.0).contains(&self.smoothing_ratio) {
+            return Err(SceneError::invalid(
+                "resolution.smoothing_ratio",
+                self.smoothing_ratio,
+                "h/dx outside [0.5, 4]",
+            ));
+        }
+        if let Some(0) = self.wall_layers {
+            return Err(SceneError::invalid(
+                "resolution.wall_layers",
+                0,
+                "at least one layer is needed",
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl Tank {
+    /// Checks the size for dimension `d` against the spacing `dx`.
+    pub fn validate(&self, d: usize, dx: f64) -> Result<(), SceneError> {
+        check_vector("tank.size", &self.size, d)?;
+        for (axis, &s) in self.size.iter().enumerate() {
+            check_positive(&format!("tank.size[{axis}]"), s)?;
+        }
+        let smallest = self.size.iter().cloned().fold(f64::INFINITY, f64::min);
+        if smallest / dx < 4.0 {
+            return Err(SceneError::invalid(
+                "resolution.spacing",
+                dx,
+                format!("fewer than 4 particles across the tank ({smallest} m)"),
+            ));
+        }
+        let cells = self.size.iter().map(|s| s / dx).product::<f64>();
+        if cells > 5.0e7 {
+            return Err(SceneError::invalid(
+                "resolution.spacing",
+                dx,
+                format!("would create about {cells:.2e} particles"),
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl Block {
+    /// Checks entry `k` of the `kind` array (`fluid`, `obstacles`): corners of `d`
+    /// components, a positive extent on every axis, inside the tank `tank_size`.
+    pub fn validate(&self, kind: &str, k: usize, tank_size: &[f64]) -> Result<(), SceneError> {
+        let d = tank_size.len();
+        check_vector(&format!("{kind}[{k}].min"), &self.min, d)?;
+        check_vector(&format!("{kind}[{k}].max"), &self.max, d)?;
+        for axis in 0..d {
+            if self.max[axis] <= self.min[axis] {
+                return Err(SceneError::invalid(
+                    format!("{kind}[{k}].max"),
+                    format!("{:?}", self.max),
+                    format!("must exceed min {:?} on axis {axis}", self.min),
+                ));
+            }
+            let tol = 1e-9 * tank_size[axis];
+            if self.min[axis] < -tol || self.max[axis] > tank_size[axis] + tol {
+                return Err(SceneError::invalid(
+                    format!("{kind}[{k}]"),
+                    format!("min {:?} max {:?}", self.min, self.max),
+                    format!("lies outside the tank [0, {tank_size:?}]"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The smallest extent over the axes, m.
+    pub fn thinnest(&self) -> f64 {
+        self.min
+            .iter()
+            .zip(&self.max)
+            .map(|(a, b)| b - a)
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+impl RunControl {
+    /// Checks the run control.
+    pub fn validate(&self) -> Result<(), SceneError> {
+        check_positive("run.end_time", self.end_time)?;
+        if !(self.cfl > 0.0 && self.cfl <= 1.0) {
+            return Err(SceneError::invalid(
+                "run.cfl",
+                self.cfl,
+                "must be in (0, 1]",
+            ));
+        }
+        check_positive("run.gauge_interval", self.gauge_interval)?;
+        check_positive("run.density_band", self.density_band)?;
+        if let Some(dt) = self.fixed_time_step {
+            check_positive("run.fixed_time_step", dt)?;
+            if dt > 0.1 * self.end_time {
+                return Err(SceneError::invalid(
+                    "run.fixed_time_step",
+                    dt,
+                    format!("larger than a tenth of run.end_time = {}", self.end_time),
+                ));
+            }
+        }
+        if let Some(t) = self.threads {
+            if t == 0 || t > 1024 {
+                return Err(SceneError::invalid(
+                    "run.threads",
+                    t,
+                    "must be between 1 and 1024",
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl OutputSpec {
+    /// Checks the output intervals, fields and times.
+    pub fn validate(&self) -> Result<(), SceneError> {
+        if !(self.vtk_interval.is_finite() && self.vtk_interval >= 0.0) {
+            return Err(SceneError::invalid(
+                "output.vtk_interval",
+                self.vtk_interval,
+                "must be zero (no VTK) or positive",
+            ));
+        }
+        for f in &self.fields {
+            if !VTK_FIELDS.contains(&f.as_str()) {
+                return Err(SceneError::invalid(
+                    "output.fields",
+                    f,
+                    format!("unknown field; known: {}", VTK_FIELDS.join(", ")),
+                ));
+            }
+        }
+        for &t in &self.surface_times {
+            // Times after run.end_time are skipped (a shortened run keeps its scene file).
+            if !(t.is_finite() && t >= 0.0) {
+                return Err(SceneError::invalid(
+                    "output.surface_times",
+                    t,
+                    "must be a time ≥ 0",
+                ));
+            }
+        }
+        Ok(())
+    }
+}

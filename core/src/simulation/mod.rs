@@ -1,0 +1,289 @@
+//! The simulation: particles, neighbour grid and resolved plugins, advanced step by step.
+//!
+//! A step is: sort particles by cell (neighbour search), choose dt from the three criteria
+//! (CFL with the sound speed, force, viscous), let the integrator advance the state (it calls
+//! [`SphSystem::evaluate`] once or more), then run the watchdogs.
+
+mod stabilisation;
+mod system;
+
+pub use stabilisation::{DensityFilter, ParticleShifting};
+pub use system::SphSystem;
+
+use crate::error::RunError;
+use crate::integrator::{Integrator, OdeSystem};
+use crate::vector::Vector;
+use crate::watchdogs::outside_domain;
+use serde::{Deserialize, Serialize};
+use std::time::{Duration, Instant};
+
+/// Particles per rayon task in the per-particle updates of an evaluation (equation of state,
+/// p/ρ²): a few microseconds of work, against about a microsecond per
+/// task when the workers poll for work ([`crate::parallel`]).
+const ELEMENTWISE_CHUNK: usize = 1024;
+
+/// Steps between two watchdog passes.
+pub const WATCHDOG_INTERVAL: u64 = 4;
+
+/// How a prescribed tank motion enters the equations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum MotionFrame {
+    /// Wall particles move with X(t) in the laboratory frame.
+    #[default]
+    MovingWalls,
+    /// Walls stay fixed; the fluid feels the body force −X''(t) and starts with the relative
+    /// velocity −X'(0⁺).
+    TankFrame,
+}
+
+/// Fixed numerical parameters of a run.
+#[derive(Clone, Debug)]
+pub struct SimParameters {
+    /// Initial particle spacing dx, m.
+    pub spacing: f64,
+    /// Smoothing length h, m.
+    pub smoothing_length: f64,
+    /// Reference density ρ0.
+    pub reference_density: f64,
+    /// Reference sound speed c0.
+    pub reference_sound_speed: f64,
+    /// Kinematic viscosity (for the viscous time-step criterion; 0 disables it).
+    pub viscous_time_step_viscosity: f64,
+    /// CFL number multiplying the time-step criteria.
+    pub cfl: f64,
+    /// A fixed time step instead of the adaptive one.
+    pub fixed_time_step: Option<f64>,
+    /// Gravity.
+    pub gravity: Vec<f64>,
+    /// Density band of the watchdog, as a fraction of ρ0 (e.g. 0.2 means 0.8–1.2 ρ0 passes).
+    pub density_band: f64,
+    /// Optional density re-initialisation.
+    pub density_filter: Option<DensityFilter>,
+    /// Optional particle shifting.
+    pub particle_shifting: Option<ParticleShifting>,
+}
+
+/// What bounds a time step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TimeStepCriterion {
+    /// The CFL criterion (sound speed and viscous signal speed).
+    Cfl,
+    /// The force criterion sqrt(h / max|a|).
+    Force,
+    /// The viscous criterion 0.125 h² / ν.
+    Viscous,
+    /// `run.fixed_time_step`.
+    Fixed,
+}
+
+/// Which criterion bound the time step, and how often.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct TimeStepStats {
+    /// Steps bound by the CFL (sound speed + viscous signal) criterion.
+    pub cfl_bound: u64,
+    /// Steps bound by the force criterion.
+    pub force_bound: u64,
+    /// Steps bound by the viscous criterion.
+    pub viscous_bound: u64,
+    /// Steps shortened to land on an output time.
+    pub output_bound: u64,
+    /// Steps with a fixed dt.
+    pub fixed: u64,
+    /// Smallest dt used.
+    pub min_dt: f64,
+    /// Largest dt used.
+    pub max_dt: f64,
+}
+
+impl TimeStepStats {
+    /// Counts a step bound by an adaptive `criterion` (fixed steps are counted apart).
+    fn count(&mut self, criterion: TimeStepCriterion) {
+        match criterion {
+            TimeStepCriterion::Cfl => self.cfl_bound += 1,
+            TimeStepCriterion::Force => self.force_bound += 1,
+            TimeStepCriterion::Viscous => self.viscous_bound += 1,
+            TimeStepCriterion::Fixed => {}
+        }
+    }
+}
+
+/// Wall-clock time per stage.
+#[derive(Clone, Debug, Default)]
+pub struct StageTimes {
+    /// Particle sort and neighbour grid.
+    pub neighbour_search: Duration,
+    /// Interaction pass (and extra pair passes).
+    pub interaction: Duration,
+    /// Equation of state, wall models, motions.
+    pub boundaries: Duration,
+    /// Integrator updates (total step time minus the above).
+    pub integration: Duration,
+    /// Gauges and files.
+    pub output: Duration,
+    /// Watchdogs.
+    pub watchdogs: Duration,
+}
+
+/// A simulation: the SPH system, its integrator, time and statistics.
+pub struct Simulation<V: Vector> {
+    /// The right-hand side and its data.
+    pub system: SphSystem<V>,
+    /// The time integrator.
+    pub integrator: Box<dyn Integrator>,
+    /// Simulated time, s.
+    pub time: f64,
+    /// Steps taken.
+    pub step: u64,
+    /// Time-step statistics.
+    pub time_steps: TimeStepStats,
+    /// Stage timings.
+    pub stage_times: StageTimes,
+    pub(crate) boundary_moves: bool,
+    /// Largest neighbour count of the initial state (a full kernel support).
+    pub full_neighbours: u32,
+    sort_cells: Vec<u32>,
+    sort_order: Vec<u32>,
+    filtered: Vec<f64>,
+    shifts: Vec<V>,
+    /// The adaptive time step of the initial state (the reference of the collapse watchdog).
+    pub(crate) reference_dt: f64,
+}
+
+impl<V: Vector> Simulation<V> {
+    /// Builds the simulation and evaluates the initial derivatives.
+    pub fn new(
+        mut system: SphSystem<V>,
+        integrator: Box<dyn Integrator>,
+    ) -> Result<Self, RunError> {
+        let boundary_moves = system.motion.is_some() && system.frame == MotionFrame::MovingWalls;
+        let (mut cells, mut order) = (Vec::new(), Vec::new());
+        system
+            .sort(true, &mut cells, &mut order, &mut |_, _| {})
+            .map_err(|i| outside_domain(&system, 0, 0.0, i))?;
+        system.evaluate(0.0)?;
+        let mut sim = Self {
+            system,
+            integrator,
+            time: 0.0,
+            step: 0,
+            time_steps: TimeStepStats {
+                min_dt: f64::INFINITY,
+                ..Default::default()
+            },
+            stage_times: StageTimes::default(),
+            boundary_moves,
+            full_neighbours: 0,
+            sort_cells: cells,
+            sort_order: order,
+            filtered: Vec::new(),
+            shifts: Vec::new(),
+            reference_dt: 0.0,
+        };
+        sim.reference_dt = sim.adaptive_time_step().0;
+        let nf = sim.system.particles.fluid_count;
+        sim.full_neighbours = sim.system.particles.neighbours[..nf]
+            .iter()
+            .copied()
+            .max()
+            .unwrap_or(0);
+        Ok(sim)
+    }
+
+    /// The adaptive time step from the last evaluation, and the criterion that bound it.
+    /// Criteria after Monaghan (1989) and Monaghan & Kos (1999): dt_cfl = h / max_i(c_i +
+    /// max_j |μ_ij|), dt_f = sqrt(h / max|a_i|), dt_ν = 0.125 h² / ν; dt = CFL · min(...).
+    pub fn adaptive_time_step(&self) -> (f64, TimeStepCriterion) {
+        let p = &self.system.parameters;
+        let h = p.smoothing_length;
+        let s = &self.system.last_stats;
+        let signal = s.max_signal_speed.max(p.reference_sound_speed);
+        let dt_cfl = h / signal;
+        let dt_force = if s.max_acceleration > 0.0 {
+            (h / s.max_acceleration).sqrt()
+        } else {
+            f64::INFINITY
+        };
+        let dt_viscous = if p.viscous_time_step_viscosity > 0.0 {
+            0.125 * h * h / p.viscous_time_step_viscosity
+        } else {
+            f64::INFINITY
+        };
+        let mut best = (dt_cfl, TimeStepCriterion::Cfl);
+        for candidate in [
+            (dt_force, TimeStepCriterion::Force),
+            (dt_viscous, TimeStepCriterion::Viscous),
+        ] {
+            if candidate.0 < best.0 {
+                best = candidate;
+            }
+        }
+        (p.cfl * best.0, best.1)
+    }
+
+    /// Advances one step, not beyond `limit` (an output time).
+    pub fn advance(&mut self, limit: f64) -> Result<f64, RunError> {
+        let step_start = Instant::now();
+        let integrator = &mut self.integrator;
+        self.system
+            .sort(
+                self.boundary_moves,
+                &mut self.sort_cells,
+                &mut self.sort_order,
+                &mut |first, order| integrator.reorder(first, order, V::DIM),
+            )
+            .map_err(|i| outside_domain(&self.system, self.step, self.time, i))?;
+        let sorted = Instant::now();
+        self.stage_times.neighbour_search += sorted - step_start;
+        let (mut dt, which) = match self.system.parameters.fixed_time_step {
+            Some(dt) => {
+                // Every fixed step counts as fixed, also when cut to land on an output time.
+                self.time_steps.fixed += 1;
+                (dt, TimeStepCriterion::Fixed)
+            }
+            None => self.adaptive_time_step(),
+        };
+        let remaining = limit - self.time;
+        if remaining > 0.0 && dt >= remaining * (1.0 - 1e-9) {
+            dt = remaining;
+            self.time_steps.output_bound += 1;
+        } else {
+            self.time_steps.count(which);
+        }
+        self.check_time_step(dt)?;
+        self.time_steps.min_dt = self.time_steps.min_dt.min(dt);
+        self.time_steps.max_dt = self.time_steps.max_dt.max(dt);
+        let interaction_before = self.system.interaction_time;
+        let boundary_before = self.system.boundary_time;
+        self.integrator.step(&mut self.system, self.time, dt)?;
+        self.time += dt;
+        self.step += 1;
+        if let Some(ParticleShifting::Fickian {
+            coefficient,
+            max_fraction,
+        }) = self.system.parameters.particle_shifting
+        {
+            self.shift_particles(coefficient, max_fraction, dt);
+        }
+        if let Some(DensityFilter::Shepard { interval }) = self.system.parameters.density_filter {
+            if interval > 0 && self.step.is_multiple_of(interval) {
+                self.shepard_filter();
+            }
+        }
+        let integrated = Instant::now();
+        let interaction = self.system.interaction_time - interaction_before;
+        let boundary = self.system.boundary_time - boundary_before;
+        self.stage_times.interaction += interaction;
+        self.stage_times.boundaries += boundary;
+        self.stage_times.integration +=
+            (integrated - sorted).saturating_sub(interaction + boundary);
+        // Every fourth step: a diverging particle stays non-finite or out of band, and the
+        // check then costs under 2 % of a step.
+        if self.step.is_multiple_of(WATCHDOG_INTERVAL) {
+            self.watchdogs()?;
+        }
+        self.stage_times.watchdogs += integrated.elapsed();
+        Ok(dt)
+    }
+}

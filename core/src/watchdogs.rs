@@ -1,0 +1,126 @@
+//! The watchdogs of a run: non-finite states, densities outside their band, particles that
+//! leave the domain and time-step collapse stop the run with the step, time, particle,
+//! quantity and likely cause ([`RunError`]).
+
+use crate::error::RunError;
+use crate::simulation::{Simulation, SphSystem};
+use crate::vector::Vector;
+use rayon::prelude::*;
+
+/// Particles per rayon task of the watchdogs' scan.
+const SCAN_CHUNK: usize = 1024;
+
+impl<V: Vector> Simulation<V> {
+    /// Stops a run whose time step is not finite and positive or collapsed below 1e-6 of the
+    /// initial one.
+    pub(crate) fn check_time_step(&self, dt: f64) -> Result<(), RunError> {
+        if dt.is_finite() && dt > 0.0 && dt >= 1e-6 * self.reference_dt {
+            return Ok(());
+        }
+        let stats = &self.system.last_stats;
+        Err(RunError {
+            step: self.step,
+            time: self.time,
+            particle: "-".into(),
+            quantity: "time step".into(),
+            reason: format!(
+                "dt = {dt:.3e} s collapsed below 1e-6 of the initial {:.3e} s (max acceleration {:.3e} m/s², max signal speed {:.3e} m/s): the flow is blowing up",
+                self.reference_dt, stats.max_acceleration, stats.max_signal_speed
+            ),
+        })
+    }
+
+    /// Checks for non-finite values and densities outside the band around ρ0.
+    pub(crate) fn watchdogs(&self) -> Result<(), RunError> {
+        let p = &self.system.particles;
+        let rho0 = self.system.parameters.reference_density;
+        let band = self.system.parameters.density_band;
+        let (lo, hi) = (rho0 * (1.0 - band), rho0 * (1.0 + band));
+        let nf = p.fluid_count;
+        // Low density stops the run only inside the bulk (at least 3/4 of a full kernel
+        // support of neighbours): a splash or a thinning jet with a truncated support
+        // legitimately loses continuity density without harming the flow.
+        let bulk = (3 * self.full_neighbours / 4).max(1);
+        let bad = (0..nf)
+            .into_par_iter()
+            .with_min_len(SCAN_CHUNK)
+            .find_first(|&i| {
+                !(p.position[i].is_finite_vector()
+                    && p.velocity[i].is_finite_vector()
+                    && (p.density[i] >= lo || p.neighbours[i] < bulk)
+                    && p.density[i] <= hi)
+            });
+        if let Some(i) = bad {
+            let (quantity, reason) = if !p.position[i].is_finite_vector()
+                || !p.velocity[i].is_finite_vector()
+                || !p.density[i].is_finite()
+            {
+                (
+                    "non-finite state",
+                    format!(
+                        "position {:?}, velocity {:?}, density {}: the step diverged (time step above the stability limit, or no viscosity to damp the pair instability)",
+                        p.position[i], p.velocity[i], p.density[i]
+                    ),
+                )
+            } else {
+                (
+                    "density",
+                    format!(
+                        "ρ = {:.2} kg/m³ outside [{lo:.1}, {hi:.1}] (ρ0 ± {:.0} %) at {:?} moving at {:?}: {}",
+                        p.density[i],
+                        band * 100.0,
+                        p.position[i],
+                        p.velocity[i],
+                        if p.density[i] < rho0 {
+                            "the fluid is being torn apart (tensile instability, or a splash leaving the bulk)"
+                        } else {
+                            "the sound speed is too low for this flow, or the particle is being crushed against a wall"
+                        }
+                    ),
+                )
+            };
+            let mut reason = reason;
+            if let Some(dt) = self.system.parameters.fixed_time_step {
+                let signal = self
+                    .system
+                    .last_stats
+                    .max_signal_speed
+                    .max(self.system.parameters.reference_sound_speed);
+                let limit = self.system.parameters.smoothing_length / signal;
+                if dt > limit {
+                    reason = format!(
+                        "the fixed time step dt = {dt:.3e} s is above the CFL limit h/(c + |μ|) = {limit:.3e} s; {reason}"
+                    );
+                }
+            }
+            return Err(RunError {
+                step: self.step,
+                time: self.time,
+                particle: p.id[i].to_string(),
+                quantity: quantity.into(),
+                reason,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The error of a particle that left the neighbour grid.
+pub(crate) fn outside_domain<V: Vector>(
+    system: &SphSystem<V>,
+    step: u64,
+    time: f64,
+    index: usize,
+) -> RunError {
+    let p = &system.particles;
+    RunError {
+        step,
+        time,
+        particle: p.id[index].to_string(),
+        quantity: "position".into(),
+        reason: format!(
+            "particle at {:?} with velocity {:?} left the simulation domain (it escaped through a wall or was ejected by a pressure spike)",
+            p.position[index], p.velocity[index]
+        ),
+    }
+}

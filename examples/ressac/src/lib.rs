@@ -1,0 +1,54 @@
+//! The `ressac` command line's library (the binary is `main.rs`):
+//!
+//! - [`run`]: running a scene file (SPH or VOF) into a run folder, with the case's errors in
+//!   its `summary.json`; reusing a recorded run of a series;
+//! - [`scenes`]: the embedded scene files and scene fragments (Ressac's recommended plugin
+//!   set, `ressac run --with`);
+//! - [`metrics`]: error metrics against experiment and between runs;
+//! - [`validate`]: `ressac validate`, the run matrix of the three reference cases and its
+//!   report with plots;
+//! - [`stability`]: `ressac stability`, the stiff and extreme cases;
+//! - [`bench_case`]: the benchmark case of `benches/sph.rs` and `examples/step_scaling.rs`.
+
+pub mod bench_case;
+pub mod metrics;
+pub mod run;
+pub mod scenes;
+pub mod stability;
+pub mod validate;
+
+pub use run::{create_output_dir, load_scene, read_summary, run_file, run_or_reuse, run_text};
+pub use scenes::recommended_set;
+
+use ressac_core::{Error, SceneError};
+
+/// Links the plugin crates so their scene names are registered.
+pub fn link_plugins() {
+    ressac_kernels::link();
+    ressac_eos::link();
+    ressac_integrators::link();
+    ressac_boundaries::link();
+}
+
+/// Why a command failed.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// Bad input or I/O.
+    #[error("{0}")]
+    Input(String),
+    /// The run started and stopped with a diagnosis (its folder holds what was measured).
+    #[error("{0}")]
+    Stopped(String),
+}
+
+impl From<SceneError> for CliError {
+    fn from(e: SceneError) -> Self {
+        CliError::Input(e.to_string())
+    }
+}
+
+impl From<Error> for CliError {
+    fn from(e: Error) -> Self {
+        CliError::Input(e.to_string())
+    }
+}

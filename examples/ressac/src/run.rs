@@ -1,0 +1,189 @@
+//! Running a scene file, SPH or VOF (from its `method`), into a run folder whose
+//! `summary.json` carries the case's errors; reusing a recorded run of a series.
+//!
+//! An SPH run's errors are added through the summary hook of
+//! [`ressac_core::run::run_scene_with_summary_hook`], so its `summary.json` is written once.
+//! The VOF solver (`ressac-vof`, which does not depend on the core) writes its own
+//! `summary.json`; its errors are added by reading, completing and rewriting that file.
+
+use crate::metrics::{case_errors, CaseReference};
+use crate::CliError;
+use ressac_core::run::run_scene_with_summary_hook;
+use ressac_core::scene::{one_line, parse_document};
+use ressac_core::summary::CaseErrors;
+use ressac_core::Scene;
+use serde_json::Value;
+use std::path::Path;
+
+/// Reads a scene file, applies `key=value` overrides and validates it.
+pub fn load_scene(path: &Path, overrides: &[String]) -> Result<Scene, CliError> {
+    crate::link_plugins();
+    Ok(Scene::from_toml(&read_scene_file(path)?, overrides)?)
+}
+
+fn read_scene_file(path: &Path) -> Result<String, CliError> {
+    std::fs::read_to_string(path)
+        .map_err(|e| CliError::Input(format!("scene file {}: {e}", path.display())))
+}
+
+/// Runs a scene file into `out` and returns its summary (with the errors).
+pub fn run_file(
+    path: &Path,
+    overrides: &[String],
+    out: &Path,
+    progress: &mut (dyn FnMut(f64, f64) + Send),
+) -> Result<Value, CliError> {
+    run_text(&read_scene_file(path)?, overrides, out, progress)
+}
+
+/// Runs a scene given as TOML text (SPH or VOF, from its `method`) into `out` and returns
+/// the content of its `summary.json`.
+pub fn run_text(
+    text: &str,
+    overrides: &[String],
+    out: &Path,
+    progress: &mut (dyn FnMut(f64, f64) + Send),
+) -> Result<Value, CliError> {
+    crate::link_plugins();
+    let document = parse_document(text, overrides)?;
+    let method = document
+        .get("method")
+        .and_then(|m| m.as_str())
+        .unwrap_or("sph")
+        .to_string();
+    match method.as_str() {
+        "sph" => run_sph(document, out, progress),
+        "vof" => run_vof(document, out, progress),
+        other => Err(CliError::Input(format!(
+            "scene field `method` = \"{other}\": unknown method (known: sph, vof)"
+        ))),
+    }
+}
+
+fn run_sph(
+    document: toml::Value,
+    out: &Path,
+    progress: &mut (dyn FnMut(f64, f64) + Send),
+) -> Result<Value, CliError> {
+    let scene = Scene::from_document(document)?;
+    let reference = sph_case_reference(&scene);
+    let mut errors_unreadable = None;
+    let outcome = run_scene_with_summary_hook(
+        &scene,
+        out,
+        &mut |p| progress(p.time, p.end_time),
+        &mut |summary, dir| match errors_of(dir, reference.as_ref()) {
+            Ok(errors) => summary.errors = errors,
+            Err(e) => errors_unreadable = Some(e),
+        },
+    )?;
+    if let Some(e) = errors_unreadable {
+        return Err(e);
+    }
+    if let Some(failure) = outcome.failure {
+        return Err(CliError::Stopped(failure.to_string()));
+    }
+    Ok(serde_json::to_value(&outcome.summary).expect("summary serialises"))
+}
+
+fn run_vof(
+    document: toml::Value,
+    out: &Path,
+    progress: &mut (dyn FnMut(f64, f64) + Send),
+) -> Result<Value, CliError> {
+    let scene: ressac_vof::VofScene = document.try_into().map_err(|e: toml::de::Error| {
+        CliError::Input(format!("scene file: {}", one_line(&e.to_string())))
+    })?;
+    scene
+        .validate()
+        .map_err(|e| CliError::Input(e.to_string()))?;
+    let mut vof_progress = |t: f64, end: f64| progress(t, end);
+    ressac_vof::run(&scene, out, &mut vof_progress)
+        .map_err(|e| CliError::Stopped(e.to_string()))?;
+    let reference = scene.water.first().map(|w| CaseReference {
+        case: scene.case.name().to_string(),
+        column_width: w.x_max - w.x_min,
+        tank_width: scene.obstacle.first().map_or(scene.tank.width, |o| o.x_min),
+        gravity: scene.fluids.gravity.abs(),
+    });
+    let mut summary = read_summary(out)?;
+    if reference.is_some() {
+        summary["errors"] =
+            serde_json::to_value(errors_of(out, reference.as_ref())?).expect("errors serialise");
+        let path = out.join("summary.json");
+        std::fs::write(&path, serde_json::to_string_pretty(&summary).expect("json"))
+            .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+    }
+    Ok(summary)
+}
+
+/// The errors of the run in `dir` against its case's data (none without a case).
+fn errors_of(dir: &Path, reference: Option<&CaseReference>) -> Result<CaseErrors, CliError> {
+    match reference {
+        Some(reference) => case_errors(&dir.join("gauges.csv"), reference).map_err(CliError::Input),
+        None => Ok(CaseErrors::default()),
+    }
+}
+
+fn sph_case_reference(scene: &Scene) -> Option<CaseReference> {
+    let case = scene.case.clone()?;
+    let column_width = scene.fluid.first().map(|b| b.max[0] - b.min[0])?;
+    Some(CaseReference {
+        case,
+        column_width,
+        tank_width: scene
+            .obstacles
+            .first()
+            .map_or(scene.tank.size[0], |o| o.min[0]),
+        gravity: scene.gravity_magnitude(),
+    })
+}
+
+/// Reads a run folder's `summary.json`.
+pub fn read_summary(dir: &Path) -> Result<Value, CliError> {
+    let path = dir.join("summary.json");
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+    serde_json::from_str(&text).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))
+}
+
+/// Creates an output folder (and its parents).
+pub fn create_output_dir(dir: &Path) -> Result<(), CliError> {
+    std::fs::create_dir_all(dir).map_err(|e| CliError::Input(format!("{}: {e}", dir.display())))
+}
+
+/// A run of a series (validation matrix or stability suite): an embedded scene file and its
+/// overrides, run into `dir`, or, with `reuse`, taken from `dir` when its `spec.json` records
+/// the same scene and overrides and a `summary.json` exists. Returns the summary (when one
+/// was written) and the failure message of a stopped run.
+pub fn run_or_reuse(
+    scene_name: &str,
+    scene_text: &str,
+    overrides: &[String],
+    dir: &Path,
+    reuse: bool,
+    progress: &mut (dyn FnMut(f64, f64) + Send),
+) -> Result<(Option<Value>, Option<String>), CliError> {
+    let spec = serde_json::json!({ "scene": scene_name, "overrides": overrides });
+    let recorded = std::fs::read_to_string(dir.join("spec.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<Value>(&t).ok());
+    if reuse && recorded.as_ref() == Some(&spec) {
+        if let Ok(summary) = read_summary(dir) {
+            let failure = match summary.get("failure") {
+                Some(Value::String(m)) => Some(m.clone()),
+                Some(Value::Object(f)) => f
+                    .get("message")
+                    .and_then(|m| m.as_str())
+                    .map(str::to_string),
+                _ => None,
+            };
+            return Ok((Some(summary), failure));
+        }
+    }
+    create_output_dir(dir)?;
+    std::fs::write(dir.join("spec.json"), spec.to_string())
+        .map_err(|e| CliError::Input(format!("{}: {e}", dir.display())))?;
+    let outcome = run_text(scene_text, overrides, dir, progress);
+    Ok((read_summary(dir).ok(), outcome.err().map(|e| e.to_string())))
+}

@@ -1,0 +1,143 @@
+//! The errors of each run of the matrix, by name:
+//!
+//! - `front_rms_raw`, `front_rms_shifted`, `front_shift` (dam break and obstacle): the front
+//!   against Martin & Moyce, up to the right wall or the obstacle;
+//! - `wall_height_rms_vs_vof` (sloshing): the RMS of the `y_left`, `y_right` differences
+//!   against the finest VOF run over 0 ≤ t ≤ 3.5 s, over the water depth;
+//!   `first_roof_contact`, s;
+//! - `h_left_rms_vs_vof`, `h_right_rms_vs_vof` (obstacle): the wall heights against the
+//!   finest VOF run, over the column height; `wet_region_difference_0.20` and `_0.35`: the
+//!   area wet in only one of the run and the finest VOF run, over the water area.
+
+use super::wet_region::WetMask;
+use super::{RunResult, COLUMN_WIDTH};
+use crate::metrics::{first_contact, front_error, rms_difference, GaugeTable};
+use std::collections::{BTreeMap, HashMap};
+use std::path::PathBuf;
+
+/// Water depth of the sloshing tank, m.
+const SLOSHING_DEPTH: f64 = 0.12;
+/// The times of the obstacle case's wet-region comparison, s.
+pub const WET_REGION_TIMES: [f64; 2] = [0.20, 0.35];
+
+/// The finest completed VOF run of a case: the reference of the SPH runs.
+struct VofReference {
+    gauges: GaugeTable,
+    dir: PathBuf,
+}
+
+/// Fills every result's `errors`.
+pub fn compute(results: &mut [RunResult]) {
+    let mut references = HashMap::new();
+    for case in ["sloshing", "obstacle", "dam_break"] {
+        if let Some(r) = results
+            .iter()
+            .filter(|r| r.spec.case == case && r.spec.method == "vof" && r.failure.is_none())
+            .max_by_key(|r| r.spec.level)
+        {
+            let reference = VofReference {
+                gauges: r.gauges(),
+                dir: r.dir.clone(),
+            };
+            references.insert(case, reference);
+        }
+    }
+    for r in results.iter_mut() {
+        let table = r.gauges();
+        let mut errors = BTreeMap::new();
+        let reference = references.get(r.spec.case);
+        match r.spec.case {
+            "sloshing" => sloshing_errors(&table, reference, &mut errors),
+            "obstacle" => {
+                front_errors(&table, 2.0 * COLUMN_WIDTH, &mut errors);
+                obstacle_errors(r, &table, reference, &mut errors);
+            }
+            _ => front_errors(&table, 4.0 * COLUMN_WIDTH, &mut errors),
+        }
+        r.errors = errors;
+    }
+}
+
+/// The front against Martin & Moyce up to `limit` (the right wall, or the obstacle).
+fn front_errors(table: &GaugeTable, limit: f64, errors: &mut BTreeMap<String, f64>) {
+    let front = table.series("x_front");
+    if let Some(f) = front_error(&front, COLUMN_WIDTH, 9.81, limit) {
+        errors.insert("front_rms_raw".into(), f.raw);
+        errors.insert("front_rms_shifted".into(), f.shifted);
+        errors.insert("front_shift".into(), f.shift);
+    }
+}
+
+fn sloshing_errors(
+    table: &GaugeTable,
+    reference: Option<&VofReference>,
+    errors: &mut BTreeMap<String, f64>,
+) {
+    if let Some(reference) = reference {
+        let difference = |column: &str| {
+            rms_difference(&table.series(column), &reference.gauges.series(column), 3.5)
+        };
+        if let (Some(l), Some(r)) = (difference("y_left"), difference("y_right")) {
+            errors.insert(
+                "wall_height_rms_vs_vof".into(),
+                ((l * l + r * r) / 2.0).sqrt() / SLOSHING_DEPTH,
+            );
+        }
+    }
+    if let Some(t) = first_contact(&table.series("roof_contact")) {
+        errors.insert("first_roof_contact".into(), t);
+    }
+}
+
+fn obstacle_errors(
+    run: &RunResult,
+    table: &GaugeTable,
+    reference: Option<&VofReference>,
+    errors: &mut BTreeMap<String, f64>,
+) {
+    let Some(reference) = reference else {
+        return;
+    };
+    let height = 2.0 * COLUMN_WIDTH;
+    for column in ["h_left", "h_right"] {
+        let difference = rms_difference(
+            &table.series(column),
+            &reference.gauges.series(column),
+            10.0,
+        );
+        if let Some(d) = difference {
+            errors.insert(format!("{column}_rms_vs_vof"), d / height);
+        }
+    }
+    let tank = [4.0 * COLUMN_WIDTH, 4.0 * COLUMN_WIDTH];
+    let water_area = 2.0 * COLUMN_WIDTH * COLUMN_WIDTH;
+    for t in WET_REGION_TIMES {
+        if let (Some(wet), Some(vof)) = (
+            WetMask::read(&run.dir, t, tank),
+            WetMask::read(&reference.dir, t, tank),
+        ) {
+            errors.insert(
+                format!("wet_region_difference_{t:.2}"),
+                wet.symmetric_difference(&vof) / water_area,
+            );
+        }
+    }
+}
+
+/// The main error of a run for its case (used for the Pareto plot and convergence orders):
+/// dam break, the shifted front error; sloshing, the wall-height error against VOF;
+/// obstacle, the mean wet-region difference, or the shifted front error without it.
+pub fn main_error(r: &RunResult) -> Option<f64> {
+    let get = |key: &str| r.errors.get(key).copied();
+    match r.spec.case {
+        "sloshing" => get("wall_height_rms_vs_vof"),
+        "obstacle" => match (
+            get("wet_region_difference_0.20"),
+            get("wet_region_difference_0.35"),
+        ) {
+            (Some(a), Some(b)) => Some(0.5 * (a + b)),
+            _ => get("front_rms_shifted"),
+        },
+        _ => get("front_rms_shifted"),
+    }
+}

@@ -1,0 +1,387 @@
+//! `ressac validate`: the three reference cases with SPH (two plugin sets) and VOF, each at
+//! three resolutions doubling the last, then `report.md` with SVG plots beside it.
+//!
+//! - this file: the modes, the run matrix and running it;
+//! - [`errors`]: each run's errors against experiment and the finest VOF run;
+//! - [`wet_region`]: the wet regions of SPH and VOF runs, rasterised for comparison;
+//! - [`report`]: the Markdown report;
+//! - [`plots`]: its SVG plots.
+//!
+//! Errors (definitions of the reference cases document):
+//! - dam break: RMS arrival-time error of the front against Martin & Moyce Table 2, raw and
+//!   after the best constant shift (T units);
+//! - sloshing: RMS of the `y_left`, `y_right` differences against the finest VOF run over
+//!   0 ≤ t ≤ 3.5 s (or the run's end), divided by the water depth; first roof contact;
+//! - obstacle: the front error as for the dam break, and the RMS of `h_left`, `h_right`
+//!   against the finest VOF run divided by the column height;
+//! - every run: mass error, wall time, particle-steps (or cell-steps) per second, and the
+//!   observed order of convergence `log2(e_k / e_{k+1})` between successive resolutions.
+
+pub mod errors;
+pub mod plots;
+pub mod report;
+pub mod wet_region;
+
+pub use wet_region::WetMask;
+
+use crate::metrics::GaugeTable;
+use crate::scenes::scene_text;
+use crate::{create_output_dir, run_or_reuse, CliError};
+use serde_json::Value;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Column width a of the dam break and obstacle scenes, m.
+pub const COLUMN_WIDTH: f64 = 0.146;
+
+/// Quick (the README's main job, minutes) or full (the paper's resolutions and finer, hours).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// Coarse resolutions and shortened end times.
+    Quick,
+    /// The paper's resolutions and finer, full end times.
+    Full,
+}
+
+/// One run of the matrix.
+#[derive(Clone, Debug)]
+pub struct RunSpec {
+    /// `dam_break`, `sloshing` or `obstacle`.
+    pub case: &'static str,
+    /// `sph` or `vof`.
+    pub method: &'static str,
+    /// Plugin set name (`paper`, `ressac`) or the VOF scheme.
+    pub set: &'static str,
+    /// Resolution label.
+    pub resolution: String,
+    /// Resolution level (0 = coarsest).
+    pub level: usize,
+    /// Scene file name (embedded).
+    pub scene: &'static str,
+    /// Overrides.
+    pub overrides: Vec<String>,
+}
+
+impl RunSpec {
+    /// The run folder's name.
+    pub fn folder(&self) -> String {
+        format!(
+            "{}_{}_{}_{}",
+            self.case,
+            self.method,
+            self.set,
+            self.resolution.replace(['/', ' ', '×'], "_")
+        )
+    }
+}
+
+/// The SPH plugin sets: the paper's scheme (the scene files' defaults) and Ressac's
+/// recommended set (`examples/scenes/sets/ressac.toml`).
+pub fn sph_sets() -> Vec<(&'static str, Vec<String>)> {
+    let ressac = crate::recommended_set().expect("the embedded recommended set parses");
+    vec![("paper", vec![]), ("ressac", ressac)]
+}
+
+/// The resolutions and end times of a mode.
+struct MatrixSizes {
+    /// Particles across the dam-break column.
+    column: Vec<usize>,
+    column_end: f64,
+    obstacle_end: f64,
+    /// Particles across the sloshing tank.
+    tank: Vec<usize>,
+    tank_end: f64,
+    /// VOF cells across the dam-break tank.
+    grids: Vec<usize>,
+    /// VOF cells across and up the sloshing tank.
+    tank_grids: Vec<(usize, usize)>,
+}
+
+impl MatrixSizes {
+    fn of(mode: Mode) -> Self {
+        match mode {
+            Mode::Quick => Self {
+                column: vec![10, 20, 40],
+                column_end: 0.6,
+                obstacle_end: 0.5,
+                tank: vec![20, 40, 81],
+                tank_end: 2.0,
+                grids: vec![16, 32, 64],
+                tank_grids: vec![(32, 16), (64, 32), (128, 64)],
+            },
+            // The paper's resolutions (81 and 163 particles across the sloshing tank) and
+            // finer for the dam breaks (a/80, 19 600 particles). The next doubling (326
+            // across the tank, VOF 256²) costs hours more each on two cores and is left out.
+            Mode::Full => Self {
+                column: vec![20, 40, 80],
+                column_end: 2.0,
+                obstacle_end: 1.0,
+                tank: vec![41, 81, 163],
+                tank_end: 4.0,
+                grids: vec![32, 64, 128],
+                tank_grids: vec![(40, 20), (80, 40), (160, 80)],
+            },
+        }
+    }
+}
+
+/// The run matrix of a mode: per case, each SPH set at each resolution, then VOF.
+pub fn matrix(mode: Mode) -> Vec<RunSpec> {
+    let a = COLUMN_WIDTH;
+    let sizes = MatrixSizes::of(mode);
+    let column: Vec<(String, f64)> = sizes
+        .column
+        .iter()
+        .map(|n| (format!("a/{n}"), a / *n as f64))
+        .collect();
+    let grids: Vec<(usize, usize)> = sizes.grids.iter().map(|&n| (n, n)).collect();
+    let tank: Vec<(String, f64)> = sizes
+        .tank
+        .iter()
+        .map(|n| {
+            let label = format!("{n}x{}", (0.12 * *n as f64 / 0.4).round());
+            (label, 0.4 / *n as f64)
+        })
+        .collect();
+    let mut runs = Vec::new();
+    for (case, end) in [
+        ("dam_break", sizes.column_end),
+        ("obstacle", sizes.obstacle_end),
+    ] {
+        runs.extend(case_runs(case, end, &column, &grids));
+    }
+    runs.extend(case_runs(
+        "sloshing",
+        sizes.tank_end,
+        &tank,
+        &sizes.tank_grids,
+    ));
+    runs
+}
+
+/// The runs of one case to `end`: each SPH set at each `(label, spacing)`, then VOF on each
+/// `(nx, ny)` grid. The scene files are `<case>.toml` and `vof_<case>.toml`.
+fn case_runs(
+    case: &'static str,
+    end: f64,
+    spacings: &[(String, f64)],
+    grids: &[(usize, usize)],
+) -> Vec<RunSpec> {
+    let (scene, vof_scene) = match case {
+        "dam_break" => ("dam_break.toml", "vof_dam_break.toml"),
+        "obstacle" => ("obstacle.toml", "vof_obstacle.toml"),
+        _ => ("sloshing.toml", "vof_sloshing.toml"),
+    };
+    let mut runs = Vec::new();
+    for (set, extra) in sph_sets() {
+        for (level, (label, spacing)) in spacings.iter().enumerate() {
+            let mut overrides = vec![
+                format!("resolution.spacing={spacing}"),
+                format!("run.end_time={end}"),
+                "output.vtk_interval=0".into(),
+            ];
+            overrides.extend(extra.iter().cloned());
+            runs.push(RunSpec {
+                case,
+                method: "sph",
+                set,
+                resolution: label.clone(),
+                level,
+                scene,
+                overrides,
+            });
+        }
+    }
+    for (level, (nx, ny)) in grids.iter().enumerate() {
+        runs.push(RunSpec {
+            case,
+            method: "vof",
+            set: "cicsam",
+            resolution: format!("{nx}x{ny}"),
+            level,
+            scene: vof_scene,
+            overrides: vec![
+                format!("nx={nx}"),
+                format!("ny={ny}"),
+                format!("end_time={end}"),
+                "vtk_interval=0".into(),
+            ],
+        });
+    }
+    runs
+}
+
+/// The outcome of one run.
+pub struct RunResult {
+    /// What was run.
+    pub spec: RunSpec,
+    /// Its folder.
+    pub dir: PathBuf,
+    /// `summary.json` (also for stopped runs, when written).
+    pub summary: Option<Value>,
+    /// The failure, if any.
+    pub failure: Option<String>,
+    /// Case errors by name (see [`errors`]).
+    pub errors: BTreeMap<String, f64>,
+}
+
+impl RunResult {
+    /// The run's `gauges.csv` (empty when it has none).
+    pub fn gauges(&self) -> GaugeTable {
+        GaugeTable::read(&self.dir.join("gauges.csv")).unwrap_or_default()
+    }
+
+    /// A number of its `summary.json`.
+    pub fn summary_number(&self, key: &str) -> Option<f64> {
+        self.summary.as_ref()?.get(key)?.as_f64()
+    }
+
+    /// Its legend label: method, set and resolution.
+    pub fn label(&self) -> String {
+        format!(
+            "{} {} {}",
+            self.spec.method, self.spec.set, self.spec.resolution
+        )
+    }
+}
+
+/// The (method, set) groups of a case's runs, in the order of the matrix.
+pub fn method_sets(runs: &[&RunResult]) -> Vec<(&'static str, &'static str)> {
+    let mut groups: Vec<(&str, &str)> = runs.iter().map(|r| (r.spec.method, r.spec.set)).collect();
+    groups.dedup();
+    groups
+}
+
+/// How `ressac validate` runs.
+#[derive(Clone, Debug)]
+pub struct ValidateOptions {
+    /// Quick or full matrix.
+    pub mode: Mode,
+    /// Worker threads of each SPH run (`run.threads`); `None`: all cores.
+    pub threads: Option<usize>,
+    /// Keep a run folder that already holds this run (same scene and overrides in its
+    /// `spec.json`, and a `summary.json`) instead of running it again.
+    pub reuse: bool,
+    /// Also run the stability suite (a short subset in quick mode) for the report's
+    /// stability section.
+    pub stability: bool,
+}
+
+impl ValidateOptions {
+    /// The defaults of a mode: all cores, no reuse, with the stability section.
+    pub fn new(mode: Mode) -> Self {
+        Self {
+            mode,
+            threads: None,
+            reuse: false,
+            stability: true,
+        }
+    }
+}
+
+/// Runs the matrix into `out` and writes `out/report.md`. `on_start(k, n, name)` and
+/// `progress(t, end)` drive progress bars.
+pub fn validate(
+    options: &ValidateOptions,
+    out: &Path,
+    on_start: &mut dyn FnMut(usize, usize, &str),
+    progress: &mut (dyn FnMut(f64, f64) + Send),
+) -> Result<PathBuf, CliError> {
+    create_output_dir(out)?;
+    let mut specs = matrix(options.mode);
+    if let Some(threads) = options.threads {
+        for spec in specs.iter_mut().filter(|s| s.method == "sph") {
+            spec.overrides.push(format!("run.threads={threads}"));
+        }
+    }
+    let started = Instant::now();
+    let mut results = Vec::new();
+    for (k, spec) in specs.iter().enumerate() {
+        on_start(k, specs.len(), &spec.folder());
+        let dir = out.join(spec.folder());
+        let (summary, failure) = run_or_reuse(
+            spec.scene,
+            scene_text(spec.scene),
+            &spec.overrides,
+            &dir,
+            options.reuse,
+            progress,
+        )?;
+        results.push(RunResult {
+            spec: spec.clone(),
+            dir,
+            summary,
+            failure,
+            errors: BTreeMap::new(),
+        });
+    }
+    errors::compute(&mut results);
+    let stability_table = if options.stability {
+        let mut on_case = |k: usize, n: usize, name: &str| {
+            on_start(
+                specs.len() + k,
+                specs.len() + n,
+                &format!("stability/{name}"),
+            )
+        };
+        Some(stability_section(options, out, &mut on_case, progress)?)
+    } else {
+        None
+    };
+    let total = started.elapsed().as_secs_f64();
+    report::write(options, out, &results, stability_table.as_deref(), total)
+}
+
+/// Runs the stability cases of the report (a short subset in quick mode) into
+/// `out/stability` and returns their table.
+fn stability_section(
+    options: &ValidateOptions,
+    out: &Path,
+    on_case: &mut dyn FnMut(usize, usize, &str),
+    progress: &mut (dyn FnMut(f64, f64) + Send),
+) -> Result<String, CliError> {
+    use crate::stability::{cases, run_cases, QUICK_REPORT_CASES};
+    let quick = options.mode == Mode::Quick;
+    let list: Vec<_> = cases(quick)
+        .into_iter()
+        .filter(|c| !quick || QUICK_REPORT_CASES.contains(&c.name.as_str()))
+        .collect();
+    let dir = out.join("stability");
+    create_output_dir(&dir)?;
+    run_cases(&list, &dir, options.reuse, on_case, progress)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_quick_matrix_has_each_case_with_two_sph_sets_and_vof_at_three_resolutions() {
+        let runs = matrix(Mode::Quick);
+        assert_eq!(runs.len(), 27);
+        let folders: Vec<String> = runs.iter().map(|r| r.folder()).collect();
+        assert_eq!(folders[0], "dam_break_sph_paper_a_10");
+        assert_eq!(folders[5], "dam_break_sph_ressac_a_40");
+        assert_eq!(folders[6], "dam_break_vof_cicsam_16x16");
+        assert_eq!(folders[9], "obstacle_sph_paper_a_10");
+        assert_eq!(folders[18], "sloshing_sph_paper_20x6");
+        assert_eq!(folders[26], "sloshing_vof_cicsam_128x64");
+        assert_eq!(
+            runs[0].overrides,
+            [
+                format!("resolution.spacing={}", 0.146 / 10.0),
+                "run.end_time=0.6".to_string(),
+                "output.vtk_interval=0".to_string(),
+            ]
+        );
+        assert_eq!(
+            runs[3].overrides[3..],
+            crate::recommended_set().unwrap()[..]
+        );
+        assert_eq!(
+            runs[26].overrides,
+            ["nx=128", "ny=64", "end_time=2", "vtk_interval=0"]
+        );
+    }
+}

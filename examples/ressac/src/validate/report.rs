@@ -1,0 +1,283 @@
+//! `report.md` of `ressac validate`: the error definitions, a section per case (its table of
+//! runs, observed orders of convergence, the VOF reference's own convergence and the plots),
+//! the stability section and the plugin sets of every run.
+
+use super::errors::main_error;
+use super::{method_sets, plots, sph_sets, Mode, RunResult, ValidateOptions};
+use crate::metrics::rms_difference;
+use crate::CliError;
+use serde_json::Value;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The definitions of the errors, as the report states them.
+const ERROR_DEFINITIONS: [&str; 5] = [
+    "**Dam-break front** (cases 2 and 3): for each Martin & Moyce (1952) Table 2 station `Z_i = x_front/a` inside the tank, the simulated arrival time is the first time `x_front` reaches `Z_i a` (linear interpolation between gauge rows), in units of `T = t sqrt(2g/a)`. *Raw*: RMS of `T_sim − T_exp`. *Shifted*: RMS after removing the best constant shift (the mean difference, also given), which absorbs the gate-opening delay of the experiment. Martin & Moyce's front lags simulations (the gate takes time to open), so a negative shift is expected.",
+    "**Sloshing** (case 1): RMS of the `y_left`, `y_right` differences against the finest VOF run over 0 ≤ t ≤ min(3.5 s, end), divided by the water depth 0.12 m; first roof contact time.",
+    "**Obstacle** (case 3): the front error over the stations before the obstacle (Z < 2), and the RMS of `h_left`, `h_right` against the finest VOF run divided by the column height 2a.",
+    "**Mass error**: relative change of the total water mass. **Observed order**: `log2(e_k / e_(k+1))` between successive resolutions (each doubles the last).",
+    "**Wet region** (case 3): at t = 0.20 and 0.35 s, the area of the symmetric difference between a run's wet region and the finest VOF run's, divided by the water area 2a². Both regions are rasterised on a 1 mm grid over the tank: SPH is wet where the colour function Σ_j Δx² W(|x − x_j|) of the fluid particles (`fluid_<t>.csv`; Wendland C2, h = 1.3 Δx) is at least 1/2, a VOF cell is wet where its water fraction c ≥ 0.5 (`fraction_<t>.csv`). The mean over the two times is the case's main error (Pareto front, observed order).\n",
+];
+
+/// Writes `out/report.md` for the matrix `results` (and the stability table, if run) after
+/// `total` seconds of the command.
+pub fn write(
+    options: &ValidateOptions,
+    out: &Path,
+    results: &[RunResult],
+    stability: Option<&str>,
+    total: f64,
+) -> Result<PathBuf, CliError> {
+    let mode = options.mode;
+    let mut md = String::new();
+    introduction(&mut md, options, results, total);
+    for (case, title) in [
+        ("dam_break", "Case 2: dam break"),
+        ("sloshing", "Case 1: sloshing"),
+        ("obstacle", "Case 3: dam break with an obstacle"),
+    ] {
+        let runs: Vec<&RunResult> = results.iter().filter(|r| r.spec.case == case).collect();
+        let _ = writeln!(md, "## {title}\n");
+        case_table(&mut md, case, &runs);
+        convergence(&mut md, &runs);
+        reference_convergence(&mut md, case, &runs);
+        plots::case_plots(&mut md, out, case, &runs)?;
+    }
+    if let Some(table) = stability {
+        let _ = writeln!(md, "## Stability: stiff and extreme cases\n");
+        if mode == Mode::Quick {
+            let _ = writeln!(md, "A short subset of `ressac stability` (run it for every case, or `validate --full`); the run folders are in `stability/`.\n");
+        } else {
+            let _ = writeln!(
+                md,
+                "Every case of `ressac stability`; the run folders are in `stability/`.\n"
+            );
+        }
+        md.push_str(table);
+        md.push('\n');
+    }
+    plugin_sets(&mut md, results);
+    let path = out.join("report.md");
+    std::fs::write(&path, md).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+    Ok(path)
+}
+
+/// The title, what ran where and for how long, and the error definitions.
+fn introduction(md: &mut String, options: &ValidateOptions, results: &[RunResult], total: f64) {
+    let mode = options.mode;
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let _ = writeln!(
+        md,
+        "# Ressac validation report ({})\n",
+        if mode == Mode::Quick { "quick" } else { "full" }
+    );
+    let run_time: f64 = results
+        .iter()
+        .filter_map(|r| r.summary_number("wall_time_s"))
+        .sum();
+    let reuse = if options.reuse {
+        " (`--reuse`: run folders that already held a run were kept, with their recorded wall times)"
+    } else {
+        ""
+    };
+    let threads = match options.threads {
+        Some(1) => "one thread each".to_string(),
+        Some(n) => format!("{n} threads each"),
+        None => format!("all {cores} cores"),
+    };
+    let _ = writeln!(md, "{} runs on a machine with {cores} cores: {:.0} s of run wall time in all, this command {:.0} s{reuse}. SPH runs used {threads}. Every run folder is beside this file.\n", results.len(), run_time, total);
+    let _ = writeln!(md, "## Error definitions\n");
+    for definition in ERROR_DEFINITIONS {
+        let _ = writeln!(md, "- {definition}");
+    }
+    if mode == Mode::Quick {
+        let _ = writeln!(md, "Quick mode shortens the runs: dam break to 0.6 s, obstacle to 0.5 s, sloshing to 2.0 s; resolutions a/10–a/40 and 20–81 particles across the sloshing tank.\n");
+    }
+}
+
+/// The plugin sets and, per run, the plugins its summary records.
+fn plugin_sets(md: &mut String, results: &[RunResult]) {
+    let _ = writeln!(md, "## Plugin sets and parameters\n");
+    for (set, extra) in sph_sets() {
+        let _ = writeln!(
+            md,
+            "- SPH `{set}`: scene file defaults{}",
+            if extra.is_empty() {
+                " (cubic spline, Tait γ = 7, predictor-corrector, artificial viscosity α = 0.1, dynamic boundary particles, no density diffusion)".to_string()
+            } else {
+                format!(" with {}", extra.join(", "))
+            }
+        );
+    }
+    let _ = writeln!(md, "- VOF `cicsam`: the VOF scene files' defaults (CICSAM, Courant 0.1); the full parameters are in each `summary.json`.\n");
+    let _ = writeln!(md, "| run | plugins |\n|---|---|");
+    for r in results {
+        let plugins = r
+            .summary
+            .as_ref()
+            .map(|s| {
+                s.get("plugins")
+                    .or_else(|| s.get("parameters"))
+                    .cloned()
+                    .unwrap_or_default()
+            })
+            .unwrap_or_default();
+        let text = serde_json::to_string(&plugins)
+            .unwrap_or_default()
+            .replace('|', "/");
+        let _ = writeln!(
+            md,
+            "| {} | `{}` |",
+            r.spec.folder(),
+            text.chars().take(600).collect::<String>()
+        );
+    }
+}
+
+/// The error columns of a case's table: (error name, header).
+fn error_columns(case: &str) -> &'static [(&'static str, &'static str)] {
+    match case {
+        "sloshing" => &[
+            ("wall_height_rms_vs_vof", "y rms vs VOF / depth"),
+            ("first_roof_contact", "first roof contact (s)"),
+        ],
+        "obstacle" => &[
+            ("front_rms_raw", "front raw"),
+            ("front_rms_shifted", "front shifted"),
+            ("h_left_rms_vs_vof", "h_left rms vs VOF"),
+            ("h_right_rms_vs_vof", "h_right rms vs VOF"),
+            ("wet_region_difference_0.20", "wet-region diff 0.20 s"),
+            ("wet_region_difference_0.35", "wet-region diff 0.35 s"),
+        ],
+        _ => &[
+            ("front_rms_raw", "front raw"),
+            ("front_rms_shifted", "front shifted"),
+            ("front_shift", "shift"),
+        ],
+    }
+}
+
+/// The table of a case's runs: size, errors, mass error, cost and outcome.
+fn case_table(md: &mut String, case: &str, runs: &[&RunResult]) {
+    let columns = error_columns(case);
+    let _ = write!(md, "| method | set | resolution | particles / cells |");
+    for (_, header) in columns {
+        let _ = write!(md, " {header} |");
+    }
+    let _ = writeln!(
+        md,
+        " mass error | wall time (s) | steps | (particle or cell)-steps/s | status |"
+    );
+    let _ = writeln!(
+        md,
+        "|---|---|---|---|{}---|---|---|---|---|",
+        "---|".repeat(columns.len())
+    );
+    for r in runs {
+        let s = r.summary.as_ref();
+        let count = s.and_then(|s| {
+            s["resolution"]
+                .get("particles")
+                .or(s["resolution"].get("cells"))
+                .cloned()
+        });
+        let _ = write!(
+            md,
+            "| {} | {} | {} | {} |",
+            r.spec.method,
+            r.spec.set,
+            r.spec.resolution,
+            count.map_or("–".into(), |c| c.to_string())
+        );
+        for (key, _) in columns {
+            let _ = write!(md, " {} |", number(r.errors.get(*key).copied(), 3));
+        }
+        let speed = r
+            .summary_number("particle_steps_per_second")
+            .or(r.summary_number("cell_steps_per_second"));
+        let status = match &r.failure {
+            Some(f) => format!("stopped: {}", f.replace('|', "/")),
+            None => "completed".into(),
+        };
+        let _ = writeln!(
+            md,
+            " {} | {} | {} | {} | {} |",
+            number(r.summary_number("mass_error"), 3),
+            number(r.summary_number("wall_time_s"), 1),
+            s.and_then(|s| s.get("steps"))
+                .map_or("–".into(), Value::to_string),
+            number(speed, 0),
+            status
+        );
+    }
+    let _ = writeln!(md);
+}
+
+/// Observed orders of the main error between successive resolutions, per method and set.
+fn convergence(md: &mut String, runs: &[&RunResult]) {
+    let _ = writeln!(md, "Observed order of convergence of the main error (dam break: shifted front error; sloshing: wall-height error against VOF; obstacle: mean wet-region difference against VOF, or the shifted front error where the wet regions are missing):\n");
+    for (method, set) in method_sets(runs) {
+        let errors: Vec<Option<f64>> = runs
+            .iter()
+            .filter(|r| r.spec.method == method && r.spec.set == set)
+            .map(|r| main_error(r))
+            .collect();
+        let orders: Vec<String> = errors
+            .windows(2)
+            .map(|w| match (w[0], w[1]) {
+                (Some(a), Some(b)) if a > 0.0 && b > 0.0 => format!("{:.2}", (a / b).log2()),
+                _ => "–".into(),
+            })
+            .collect();
+        let _ = writeln!(
+            md,
+            "- {method} {set}: {}",
+            if orders.is_empty() {
+                "–".into()
+            } else {
+                orders.join(", ")
+            }
+        );
+    }
+    let _ = writeln!(md);
+}
+
+/// How much the VOF reference itself changes between its two finest grids.
+fn reference_convergence(md: &mut String, case: &str, runs: &[&RunResult]) {
+    let mut vof: Vec<&&RunResult> = runs
+        .iter()
+        .filter(|r| r.spec.method == "vof" && r.failure.is_none())
+        .collect();
+    vof.sort_by_key(|r| r.spec.level);
+    let [.., fine, finer] = vof[..] else {
+        return;
+    };
+    let (fine_gauges, finer_gauges) = (fine.gauges(), finer.gauges());
+    let columns: &[(&str, f64)] = match case {
+        "sloshing" => &[("y_left", 0.12), ("y_right", 0.12)],
+        _ => &[("h_left", 0.292), ("h_right", 0.292), ("x_front", 0.146)],
+    };
+    let parts: Vec<String> = columns
+        .iter()
+        .filter_map(|(c, scale)| {
+            rms_difference(&fine_gauges.series(c), &finer_gauges.series(c), 3.5)
+                .map(|d| format!("{c}: {:.3}", d / scale))
+        })
+        .collect();
+    let _ = writeln!(
+        md,
+        "VOF reference convergence: RMS change between the two finest grids ({} → {}), scaled by the depth or column size: {}\n",
+        fine.spec.resolution,
+        finer.spec.resolution,
+        parts.join(", ")
+    );
+}
+
+/// A number for a table: three (or `digits`) decimals, scientific when very large or small.
+fn number(v: Option<f64>, digits: usize) -> String {
+    match v {
+        Some(x) if x.abs() >= 1e5 || (x != 0.0 && x.abs() < 1e-3) => format!("{x:.2e}"),
+        Some(x) => format!("{x:.digits$}"),
+        None => "–".into(),
+    }
+}

@@ -1,0 +1,113 @@
+//! Wet regions of SPH and VOF runs rasterised on a 1 mm grid over the tank, so that the two
+//! methods compare by the area wet in only one of them: SPH is wet where the colour function
+//! of its fluid particles is at least 1/2, VOF where a cell's water fraction c ≥ 0.5.
+
+use ressac_core::kernel::KernelEval;
+use ressac_kernels::WendlandC2;
+use std::path::Path;
+
+/// A wet region rasterised on a 1 mm grid over the tank (see the report's definition).
+pub struct WetMask {
+    columns: usize,
+    cell: f64,
+    wet: Vec<bool>,
+}
+
+impl WetMask {
+    const CELL: f64 = 1e-3;
+
+    /// An empty (dry) mask over a tank of `size`.
+    pub fn new(size: [f64; 2]) -> Self {
+        let columns = (size[0] / Self::CELL).ceil() as usize;
+        let rows = (size[1] / Self::CELL).ceil() as usize;
+        Self {
+            columns,
+            cell: Self::CELL,
+            wet: vec![false; columns * rows],
+        }
+    }
+
+    /// Wets the raster cells whose centres lie in the rectangle `[x0, x1] × [y0, y1]`.
+    pub fn fill(&mut self, x0: f64, x1: f64, y0: f64, y1: f64) {
+        let rows = self.wet.len() / self.columns;
+        let first = |v: f64| ((v / self.cell - 0.5).ceil().max(0.0)) as usize;
+        let last =
+            |v: f64, n: usize| (((v / self.cell - 0.5).floor()) as isize).min(n as isize - 1);
+        let (i1, j1) = (last(x1, self.columns), last(y1, rows));
+        for j in first(y0) as isize..=j1 {
+            for i in first(x0) as isize..=i1 {
+                self.wet[j as usize * self.columns + i as usize] = true;
+            }
+        }
+    }
+
+    /// Wets the raster cells where the SPH colour function C(x) = Σ_j Δx² W(|x − x_j|, h)
+    /// of the particles `points` (Wendland C2, h = 1.3 Δx) is at least 1/2: C = 1 inside the
+    /// water and falls to 1/2 about at its free surface.
+    pub fn fill_colour(&mut self, points: &[Vec<f64>], spacing: f64) {
+        let kernel = KernelEval::new(WendlandC2, 1.3 * spacing, 2);
+        let rows = self.wet.len() / self.columns;
+        let mut colour = vec![0.0; self.wet.len()];
+        let reach = (kernel.radius / self.cell).ceil() as isize;
+        for p in points.iter().filter(|p| p.len() >= 2) {
+            let (ci, cj) = ((p[0] / self.cell) as isize, (p[1] / self.cell) as isize);
+            for j in (cj - reach).max(0)..=(cj + reach).min(rows as isize - 1) {
+                for i in (ci - reach).max(0)..=(ci + reach).min(self.columns as isize - 1) {
+                    let (x, y) = ((i as f64 + 0.5) * self.cell, (j as f64 + 0.5) * self.cell);
+                    let r = ((x - p[0]).powi(2) + (y - p[1]).powi(2)).sqrt();
+                    if r < kernel.radius {
+                        colour[j as usize * self.columns + i as usize] +=
+                            spacing * spacing * kernel.value(r);
+                    }
+                }
+            }
+        }
+        for (wet, c) in self.wet.iter_mut().zip(colour) {
+            *wet |= c >= 0.5;
+        }
+    }
+
+    /// The wet region of the run in `dir` at time t: `fluid_<t>.csv` (SPH, the colour
+    /// function of the particles, spacing from `summary.json`) or `fraction_<t>.csv` (VOF,
+    /// cells with c ≥ 0.5).
+    pub fn read(dir: &Path, t: f64, size: [f64; 2]) -> Option<Self> {
+        let rows = |name: String| -> Option<Vec<Vec<f64>>> {
+            let text = std::fs::read_to_string(dir.join(name)).ok()?;
+            Some(
+                text.lines()
+                    .skip(1)
+                    .filter_map(|l| l.split(',').map(|v| v.trim().parse().ok()).collect())
+                    .collect(),
+            )
+        };
+        let mut mask = Self::new(size);
+        if let Some(points) = rows(format!("fluid_{t:.2}.csv")) {
+            let summary = crate::read_summary(dir).ok()?;
+            let spacing = summary["resolution"]["spacing"].as_f64()?;
+            mask.fill_colour(&points, spacing);
+        } else {
+            let cells = rows(format!("fraction_{t:.2}.csv"))?;
+            for c in cells.iter().filter(|c| c.len() >= 5 && c[4] >= 0.5) {
+                let (hx, hy) = (0.5 * c[2], 0.5 * c[3]);
+                mask.fill(c[0] - hx, c[0] + hx, c[1] - hy, c[1] + hy);
+            }
+        }
+        Some(mask)
+    }
+
+    /// Wet area.
+    pub fn area(&self) -> f64 {
+        self.wet.iter().filter(|w| **w).count() as f64 * self.cell * self.cell
+    }
+
+    /// Area wet in exactly one of the two masks (same tank).
+    pub fn symmetric_difference(&self, other: &Self) -> f64 {
+        let count = self
+            .wet
+            .iter()
+            .zip(&other.wet)
+            .filter(|(a, b)| a != b)
+            .count();
+        count as f64 * self.cell * self.cell
+    }
+}

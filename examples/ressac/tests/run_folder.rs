@@ -1,0 +1,87 @@
+//! The run folder of the core's runner: a simulation built by the caller runs as
+//! `run_scene` runs the one it builds, `summary.json` reads back into the typed summary, and
+//! the summary hook's additions are in the file.
+
+mod common;
+
+use common::*;
+use ressac_core::run::{run_built, run_scene, run_scene_with_summary_hook};
+use ressac_core::summary::{RunStatus, Summary};
+use ressac_examples::{load_scene, run_file};
+
+fn coarse_dam_break() -> ressac_core::Scene {
+    load_scene(
+        &scenes().join("dam_break.toml"),
+        &[
+            "resolution.spacing=0.0292".into(),
+            "run.end_time=0.05".into(),
+            "output.vtk_interval=0".into(),
+        ],
+    )
+    .unwrap()
+}
+
+#[test]
+fn a_simulation_built_by_the_caller_runs_like_the_one_run_scene_builds_and_comes_back() {
+    let scene = coarse_dam_break();
+    let scene_dir = temp_dir("run-scene");
+    let built_dir = temp_dir("run-built");
+    let outcome = run_scene(&scene, &scene_dir, &mut |_| {}).unwrap();
+    let sim = scene.build_2d().unwrap();
+    let (built, sim) = run_built(&scene, sim, &built_dir, &mut |_| {}, &mut |_, _| {}).unwrap();
+    assert!(outcome.failure.is_none() && built.failure.is_none());
+    assert_eq!(built.summary.steps, outcome.summary.steps);
+    assert_eq!(sim.step, outcome.summary.steps);
+    assert!((sim.time - 0.05).abs() < 1e-12);
+    assert_eq!(built.summary.build_time_s, 0.0);
+    let read = |dir: &std::path::Path| std::fs::read_to_string(dir.join("gauges.csv")).unwrap();
+    assert_eq!(read(&built_dir), read(&scene_dir));
+}
+
+#[test]
+fn summary_json_holds_the_hooks_errors_and_reads_back_into_the_summary() {
+    let scene = coarse_dam_break();
+    let dir = temp_dir("summary-hook");
+    let mut gauges_flushed = false;
+    let outcome = run_scene_with_summary_hook(&scene, &dir, &mut |_| {}, &mut |summary, out| {
+        gauges_flushed = std::fs::read_to_string(out.join("gauges.csv"))
+            .unwrap()
+            .lines()
+            .count()
+            > 1;
+        summary.errors.front_shift = Some(-0.25);
+    })
+    .unwrap();
+    assert!(gauges_flushed, "the hook runs after gauges.csv is flushed");
+    let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+    let summary: Summary = serde_json::from_str(&text).unwrap();
+    assert_eq!(summary.status, RunStatus::Completed);
+    assert_eq!(summary.errors.front_shift, Some(-0.25));
+    assert_eq!(summary.steps, outcome.summary.steps);
+    assert_eq!(
+        summary.resolution.particles,
+        outcome.summary.resolution.particles
+    );
+}
+
+#[test]
+fn the_command_lines_front_errors_are_in_the_summary_it_writes() {
+    let dir = temp_dir("cli-errors");
+    let returned = run_file(
+        &scenes().join("dam_break.toml"),
+        &[
+            "resolution.spacing=0.0146".into(),
+            "run.end_time=0.3".into(),
+            "output.vtk_interval=0".into(),
+        ],
+        &dir,
+        &mut |_, _| {},
+    )
+    .unwrap();
+    let written: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(returned["steps"], written["steps"]);
+    assert_eq!(returned["errors"]["front_stations"], 14);
+    assert_eq!(written["errors"]["front_stations"], 14);
+    assert!(written["errors"]["front_rms_raw"].as_f64().unwrap() > 0.0);
+}
