@@ -374,8 +374,8 @@ impl<V: Vector> DueOutputs<'_, V> {
                 self.diagnostics.initial_mass = self.diagnostics.final_mass;
             }
             self.schedule.gauges_written += 1;
-            if !forced && self.diagnostics.energy_drift > 0.05 {
-                failure = Some(energy_growth(sim, self.diagnostics.energy_drift));
+            if !forced {
+                failure = sim.check_energy(self.diagnostics.energy_drift).err();
             }
         }
         while let Some(t) = self.schedule.surface_due(sim.time) {
@@ -397,20 +397,6 @@ impl<V: Vector> DueOutputs<'_, V> {
             self.schedule.vtk_written += 1;
         }
         Ok(failure)
-    }
-}
-
-/// The energy watchdog's diagnosis.
-fn energy_growth<V: Vector>(sim: &Simulation<V>, drift: f64) -> RunError {
-    RunError {
-        step: sim.step,
-        time: sim.time,
-        particle: "-".into(),
-        quantity: "energy".into(),
-        reason: format!(
-            "mechanical energy grew by {:.1} % of m g H without any forcing: the scheme is unstable (time step above the stability limit, or no dissipation)",
-            100.0 * drift
-        ),
     }
 }
 

@@ -1,5 +1,5 @@
 //! The watchdogs of a run: non-finite states, densities outside their band, particles that
-//! leave the domain and time-step collapse stop the run with the step, time, particle,
+//! leave the domain, time-step collapse and energy growth without forcing stop the run with the step, time, particle,
 //! quantity and likely cause ([`RunError`]).
 
 use crate::error::RunError;
@@ -10,7 +10,30 @@ use rayon::prelude::*;
 /// Particles per rayon task of the watchdogs' scan.
 const SCAN_CHUNK: usize = 1024;
 
+/// Largest growth of the mechanical energy, as a fraction of Σ m |g| H, that an unforced run
+/// may show before the energy watchdog stops it.
+pub const ENERGY_GROWTH_LIMIT: f64 = 0.05;
+
 impl<V: Vector> Simulation<V> {
+    /// The energy watchdog of an unforced run: without a driving motion the mechanical energy
+    /// can only fall, so a growth `drift` (relative to Σ m |g| H) beyond
+    /// [`ENERGY_GROWTH_LIMIT`] is an instability.
+    pub fn check_energy(&self, drift: f64) -> Result<(), RunError> {
+        if drift <= ENERGY_GROWTH_LIMIT {
+            return Ok(());
+        }
+        Err(RunError {
+            step: self.step,
+            time: self.time,
+            particle: "-".into(),
+            quantity: "energy".into(),
+            reason: format!(
+                "mechanical energy grew by {:.1} % of m g H without any forcing: the scheme is unstable (time step above the stability limit, or no dissipation)",
+                100.0 * drift
+            ),
+        })
+    }
+
     /// Stops a run whose time step is not finite and positive or collapsed below 1e-6 of the
     /// initial one.
     pub(crate) fn check_time_step(&self, dt: f64) -> Result<(), RunError> {
