@@ -89,3 +89,44 @@ impl Error {
         }
     }
 }
+
+/// `Ok` for a positive finite number, otherwise an error naming `field` and the value.
+pub fn check_positive(field: &str, v: f64) -> Result<(), SceneError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(SceneError::invalid(
+            field,
+            v,
+            "must be a positive finite number",
+        ))
+    }
+}
+
+/// `Ok` for a vector of `d` finite components.
+pub fn check_vector(field: &str, v: &[f64], d: usize) -> Result<(), SceneError> {
+    if v.len() != d {
+        return Err(SceneError::invalid(
+            field,
+            format!("{v:?}"),
+            format!("needs {d} components (dimension = {d})"),
+        ));
+    }
+    if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+        return Err(SceneError::invalid(
+            field,
+            format!("{v:?}"),
+            format!("component {x} is not finite"),
+        ));
+    }
+    Ok(())
+}
+
+/// `Ok` for zero or a positive finite number.
+pub fn check_non_negative(field: &str, v: f64) -> Result<(), SceneError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(SceneError::invalid(field, v, "must be zero or positive"))
+    }
+}

@@ -16,7 +16,7 @@ use crate::kernel::{Kernel, KernelEval};
 use crate::neighbours::{CellGrid, ParticleSet};
 use crate::pair_terms::{
     ArtificialViscosity, DensityDiffusion, DiffusionChoice, DiffusionTerm, LaminarViscosity,
-    NoDiffusion, NoViscosity, PairData, ViscosityChoice, ViscosityTerm,
+    NoDiffusion, NoViscosity, PairData, ViscosityChoice, ViscosityTerm, WallFriction,
 };
 use crate::vector::Vector;
 use rayon::prelude::*;
@@ -149,7 +149,7 @@ pub struct ForceSpec {
 impl ForceSpec {
     /// The spec of a scene's resolved parameters and pair terms.
     pub fn new(
-        resolved: &crate::scene::ResolvedParameters,
+        resolved: &crate::parameters::ResolvedParameters,
         viscosity: ViscosityChoice,
         diffusion: DiffusionChoice,
     ) -> Self {
@@ -171,7 +171,7 @@ impl ForceSpec {
         let eval = KernelEval::new(kernel, self.smoothing_length, V::DIM);
         match self.viscosity {
             ViscosityChoice::None => self.with_viscosity::<K, V, _>(eval, NoViscosity),
-            ViscosityChoice::Artificial { alpha, beta } => {
+            ViscosityChoice::Artificial { alpha, beta, .. } => {
                 self.with_viscosity::<K, V, _>(eval, ArtificialViscosity { alpha, beta })
             }
             ViscosityChoice::Laminar => self.with_viscosity::<K, V, _>(
@@ -204,22 +204,26 @@ impl ForceSpec {
                 },
             }
         };
+        let wall_friction = WallFriction::new(self.viscosity, self.kinematic_viscosity);
         match self.diffusion {
             DiffusionChoice::None => Box::new(FusedPass {
                 kernel,
                 viscosity,
+                wall_friction,
                 diffusion: NoDiffusion,
                 description,
             }),
             DiffusionChoice::MolteniColagrossi { delta } => Box::new(FusedPass {
                 kernel,
                 viscosity,
+                wall_friction,
                 diffusion: diffusion(delta, false),
                 description,
             }),
             DiffusionChoice::Fourtakas { delta } => Box::new(FusedPass {
                 kernel,
                 viscosity,
+                wall_friction,
                 diffusion: diffusion(delta, true),
                 description,
             }),
@@ -231,8 +235,10 @@ impl ForceSpec {
 pub struct FusedPass<K: Kernel, Vis, Diff> {
     /// Kernel bound to h and the dimension.
     pub kernel: KernelEval<K>,
-    /// Viscosity term.
+    /// Viscosity term (between fluid particles).
     pub viscosity: Vis,
+    /// Viscous stress between fluid and no-slip wall particles.
+    pub wall_friction: WallFriction,
     /// Density-diffusion term.
     pub diffusion: Diff,
     /// Human-readable description.
@@ -314,17 +320,22 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
             sums.acceleration += self.viscosity.acceleration(&pair);
             sums.density_rate += self.diffusion.density_rate(&pair);
         } else if input.wall_viscosity {
-            if input.viscous_velocity.is_empty() {
-                sums.acceleration += self.viscosity.acceleration(&pair);
+            let viscous_pair = if input.viscous_velocity.is_empty() {
+                pair
             } else {
                 let v_wall = input.viscous_velocity[j - input.fluid_count];
                 let relative_velocity = i.velocity - v_wall;
-                let viscous_pair = PairData {
+                PairData {
                     relative_velocity,
                     mu: h * relative_velocity.dot(offset) * inverse_softened,
                     ..pair
-                };
-                sums.acceleration += self.viscosity.acceleration(&viscous_pair);
+                }
+            };
+            let friction = &self.wall_friction;
+            sums.acceleration += friction.laminar.acceleration(&viscous_pair);
+            if friction.scene_term_factor > 0.0 {
+                sums.acceleration +=
+                    self.viscosity.acceleration(&viscous_pair) * friction.scene_term_factor;
             }
         }
     }

@@ -29,6 +29,7 @@ pub mod neighbours;
 pub mod output;
 pub mod pair_terms;
 pub mod parallel;
+pub mod parameters;
 pub mod particles;
 pub mod plugin;
 pub mod run;

@@ -104,6 +104,36 @@ impl<V: Vector> ViscosityTerm<V> for LaminarViscosity {
     }
 }
 
+/// The viscous stress between a fluid particle and the wall particles of a no-slip wall: the
+/// fluid's physical viscosity in the laminar form of [`LaminarViscosity`], with the wall
+/// particle's viscous velocity (the extrapolated no-slip velocity of Adami et al. 2012 for
+/// generalised walls, the wall's own velocity otherwise), plus `scene_term_factor` times the
+/// scene's viscosity term (the artificial viscosity's `wall_factor`, 0 by default). A
+/// free-slip wall has no viscous interaction at all.
+#[derive(Clone, Copy, Debug)]
+pub struct WallFriction {
+    /// The physical (laminar) part, ν of the fluid.
+    pub laminar: LaminarViscosity,
+    /// Factor of the scene's viscosity term at walls.
+    pub scene_term_factor: f64,
+}
+
+impl WallFriction {
+    /// The wall friction of a scene's viscosity choice and its fluid's ν.
+    pub fn new(viscosity: ViscosityChoice, kinematic_viscosity: f64) -> Self {
+        Self {
+            laminar: LaminarViscosity {
+                kinematic_viscosity,
+            },
+            scene_term_factor: match viscosity {
+                ViscosityChoice::Artificial { wall_factor, .. } => wall_factor,
+                // The laminar term is the physical part itself: not counted twice.
+                ViscosityChoice::Laminar | ViscosityChoice::None => 0.0,
+            },
+        }
+    }
+}
+
 /// No density diffusion.
 #[derive(Clone, Copy, Debug)]
 pub struct NoDiffusion;
@@ -143,13 +173,19 @@ impl<V: Vector> DiffusionTerm<V> for DensityDiffusion<V> {
 pub enum ViscosityChoice {
     /// No viscosity.
     None,
-    /// Monaghan's artificial viscosity.
+    /// Monaghan's artificial viscosity, between fluid particles (a numerical stabiliser).
     Artificial {
         /// α (typical 0.01–0.1).
         alpha: f64,
         /// β (usually 0 for free-surface flow).
         #[serde(default)]
         beta: f64,
+        /// Factor of the artificial viscosity between fluid and wall particles of a no-slip
+        /// wall (default 0: none; DualSPHysics calls it ViscoBoundFactor). The friction of a
+        /// no-slip wall is the fluid's physical viscosity ([`WallFriction`]); an artificial
+        /// viscosity at the wall acts as a strong, resolution-dependent friction.
+        #[serde(default)]
+        wall_factor: f64,
     },
     /// Laminar viscosity with the fluid's kinematic viscosity (`physics.kinematic_viscosity`).
     Laminar,
@@ -176,9 +212,15 @@ pub enum DiffusionChoice {
 impl ViscosityChoice {
     /// Checks α and β.
     pub fn validate(&self) -> Result<(), crate::SceneError> {
-        if let ViscosityChoice::Artificial { alpha, beta } = *self {
-            crate::scene::check_non_negative("viscosity.alpha", alpha)?;
-            crate::scene::check_non_negative("viscosity.beta", beta)?;
+        if let ViscosityChoice::Artificial {
+            alpha,
+            beta,
+            wall_factor,
+        } = *self
+        {
+            crate::error::check_non_negative("viscosity.alpha", alpha)?;
+            crate::error::check_non_negative("viscosity.beta", beta)?;
+            crate::error::check_non_negative("viscosity.wall_factor", wall_factor)?;
         }
         Ok(())
     }
@@ -199,7 +241,7 @@ impl DiffusionChoice {
     pub fn validate(&self) -> Result<(), crate::SceneError> {
         match *self {
             DiffusionChoice::MolteniColagrossi { delta } | DiffusionChoice::Fourtakas { delta } => {
-                crate::scene::check_non_negative("density_diffusion.delta", delta)
+                crate::error::check_non_negative("density_diffusion.delta", delta)
             }
             DiffusionChoice::None => Ok(()),
         }

@@ -92,6 +92,27 @@ impl<V: Vector> Particles<V> {
         self.body.push(body);
     }
 
+    /// Removes fluid particle `i` (spray that left the tank over its open top). The other
+    /// particles keep their order: the fluid behind `i` and every boundary particle move down
+    /// one slot, so the caller re-sorts the neighbour grid, boundary included, and
+    /// integrators with per-particle history restart it (they see the new length).
+    pub fn remove_fluid(&mut self, i: usize) {
+        assert!(i < self.fluid_count, "particle {i} is not a fluid particle");
+        self.position.remove(i);
+        self.velocity.remove(i);
+        self.acceleration.remove(i);
+        self.density.remove(i);
+        self.density_rate.remove(i);
+        self.pressure.remove(i);
+        self.sound_speed.remove(i);
+        self.pressure_term.remove(i);
+        self.mass.remove(i);
+        self.neighbours.remove(i);
+        self.id.remove(i);
+        self.body.remove(i);
+        self.fluid_count -= 1;
+    }
+
     /// Reorders the particles of `range` so that slot `k` receives the particle that was at
     /// `range.start + order[k]`.
     ///

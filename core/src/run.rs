@@ -134,7 +134,7 @@ pub fn gauge_view<'a, V: Vector>(
         time: sim.time,
         particles: &system.particles,
         grid: &system.grid,
-        spacing: system.parameters.spacing,
+        spacing: system.parameters.physical.spacing,
         support_radius: system.force.support_radius(),
         kernel,
         tank_size: V::from_slice(&scene.tank.size),
@@ -143,8 +143,8 @@ pub fn gauge_view<'a, V: Vector>(
             crate::simulation::MotionFrame::MovingWalls => system.tank_displacement(sim.time),
             crate::simulation::MotionFrame::TankFrame => V::ZERO,
         },
-        reference_density: system.parameters.reference_density,
-        gravity: V::from_slice(&system.parameters.gravity),
+        reference_density: system.parameters.physical.density,
+        gravity: V::from_slice(&system.parameters.physical.gravity),
     }
 }
 

@@ -10,7 +10,7 @@ use crate::error::RunError;
 use crate::pair_terms::{DiffusionChoice, ViscosityChoice};
 use crate::run::{peak_memory_bytes, Diagnostics, RunContext};
 use crate::scene::Scene;
-use crate::simulation::{MotionFrame, Simulation, StageTimes, TimeStepStats};
+use crate::simulation::{MotionFrame, Simulation, SprayRecord, StageTimes, TimeStepStats};
 use crate::vector::Vector;
 use serde::{Deserialize, Serialize};
 use std::time::Duration;
@@ -90,8 +90,10 @@ impl Summary {
                 0.0
             }
         };
+        // Spray taken out of an open tank is mass that left, not mass lost by the scheme.
         let mass_error = if diagnostics.initial_mass > 0.0 {
-            (diagnostics.final_mass - diagnostics.initial_mass) / diagnostics.initial_mass
+            (diagnostics.final_mass + sim.spray.mass - diagnostics.initial_mass)
+                / diagnostics.initial_mass
         } else {
             0.0
         };
@@ -100,7 +102,7 @@ impl Summary {
             warnings.push(format!(
             "density varied by {:.1} % (more than 1 %): the sound speed c0 = {:.2} m/s is too low for this flow to be weakly compressible",
             100.0 * diagnostics.max_density_variation,
-            system.parameters.reference_sound_speed
+            system.parameters.physical.sound_speed
         ));
         }
         Summary {
@@ -134,6 +136,7 @@ impl Summary {
                 max_energy_growth: diagnostics.max_energy_growth,
                 max_density_variation: diagnostics.max_density_variation,
                 max_particles_outside_tank: diagnostics.max_outside_tank,
+                spray: sim.spray.clone(),
                 min_neighbours: system.last_stats.min_neighbours.1,
             },
             errors: Default::default(),
@@ -202,8 +205,8 @@ impl ResolutionSummary {
         let system = &sim.system;
         let p = &system.particles;
         Self {
-            spacing: system.parameters.spacing,
-            smoothing_length: system.parameters.smoothing_length,
+            spacing: system.parameters.physical.spacing,
+            smoothing_length: system.parameters.physical.smoothing_length,
             fluid_particles: p.fluid_count,
             boundary_particles: p.boundary_count(),
             particles: p.len(),
@@ -289,8 +292,8 @@ impl ParameterSummary {
     pub fn of<V: Vector>(scene: &Scene, sim: &Simulation<V>) -> Self {
         let parameters = &sim.system.parameters;
         Self {
-            reference_density: parameters.reference_density,
-            sound_speed: parameters.reference_sound_speed,
+            reference_density: parameters.physical.density,
+            sound_speed: parameters.physical.sound_speed,
             gravity: scene.physics.gravity.clone(),
             kinematic_viscosity: scene.physics.kinematic_viscosity,
             smoothing_ratio: scene.resolution.smoothing_ratio,
@@ -386,8 +389,12 @@ pub struct DiagnosticsSummary {
     pub max_energy_growth: f64,
     /// The largest |ρ/ρ0 − 1| of a fluid particle.
     pub max_density_variation: f64,
-    /// The largest number of fluid particles outside the tank.
+    /// The largest number of fluid particles outside the tank (through a wall or inside its
+    /// layers; fluid above an open top is not outside).
     pub max_particles_outside_tank: usize,
+    /// Fluid that left an open tank over its top and was taken out of the run.
+    #[serde(default)]
+    pub spray: SprayRecord,
     /// The fewest neighbours of a fluid particle in the last interaction pass.
     pub min_neighbours: u32,
 }

@@ -3,7 +3,7 @@
 //! quantity and likely cause ([`RunError`]).
 
 use crate::error::RunError;
-use crate::simulation::{Simulation, SphSystem};
+use crate::simulation::{MotionFrame, Simulation, SphSystem};
 use crate::vector::Vector;
 use rayon::prelude::*;
 
@@ -15,6 +15,40 @@ const SCAN_CHUNK: usize = 1024;
 pub const ENERGY_GROWTH_LIMIT: f64 = 0.05;
 
 impl<V: Vector> Simulation<V> {
+    /// Takes the fluid particles that left an open tank over its top (outside
+    /// [`SprayLimits`](crate::simulation::SprayLimits)) out of the simulation and records
+    /// them as spray, so that a jet over a wall is not mistaken for a leak; re-sorts the
+    /// particles when it removed any.
+    pub(crate) fn remove_spray(&mut self) -> Result<(), RunError> {
+        let Some(limits) = &self.system.parameters.spray_limits else {
+            return Ok(());
+        };
+        let shift = match self.system.frame {
+            MotionFrame::MovingWalls => self.system.tank_displacement(self.time),
+            MotionFrame::TankFrame => V::ZERO,
+        };
+        let p = &self.system.particles;
+        let outside: Vec<usize> = (0..p.fluid_count)
+            .filter(|&i| {
+                let x = p.position[i] - shift;
+                (0..V::DIM).any(|a| {
+                    let c = x.component(a);
+                    c < limits.lower[a] || c > limits.upper[a]
+                })
+            })
+            .collect();
+        if outside.is_empty() {
+            return Ok(());
+        }
+        for &i in outside.iter().rev() {
+            self.spray.mass += self.system.particles.mass[i];
+            self.system.particles.remove_fluid(i);
+        }
+        self.spray.particles += outside.len();
+        self.spray.first_time.get_or_insert(self.time);
+        self.resort_all()
+    }
+
     /// The energy watchdog of an unforced run: without a driving motion the mechanical energy
     /// can only fall, so a growth `drift` (relative to Σ m |g| H) beyond
     /// [`ENERGY_GROWTH_LIMIT`] is an instability.
@@ -56,7 +90,7 @@ impl<V: Vector> Simulation<V> {
     /// Checks for non-finite values and densities outside the band around ρ0.
     pub(crate) fn watchdogs(&self) -> Result<(), RunError> {
         let p = &self.system.particles;
-        let rho0 = self.system.parameters.reference_density;
+        let rho0 = self.system.parameters.physical.density;
         let band = self.system.parameters.density_band;
         let (lo, hi) = (rho0 * (1.0 - band), rho0 * (1.0 + band));
         let nf = p.fluid_count;
@@ -108,8 +142,8 @@ impl<V: Vector> Simulation<V> {
                     .system
                     .last_stats
                     .max_signal_speed
-                    .max(self.system.parameters.reference_sound_speed);
-                let limit = self.system.parameters.smoothing_length / signal;
+                    .max(self.system.parameters.physical.sound_speed);
+                let limit = self.system.parameters.physical.smoothing_length / signal;
                 if dt > limit {
                     reason = format!(
                         "the fixed time step dt = {dt:.3e} s is above the CFL limit h/(c + |μ|) = {limit:.3e} s; {reason}"

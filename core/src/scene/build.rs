@@ -8,43 +8,13 @@ use crate::eos::EosReference;
 use crate::error::SceneError;
 use crate::force::{ExtraPairPass, ForceModel, ForceSpec, PairPassContext, PairPassPlugin};
 use crate::neighbours::CellGrid;
+use crate::parameters::ResolvedParameters;
 use crate::plugin::KernelPlugin;
-use crate::simulation::{MotionFrame, SimParameters, Simulation, SphSystem};
+use crate::simulation::{MotionFrame, SimParameters, Simulation, SphSystem, SprayLimits};
 use crate::vector::Vector;
 use crate::wall::{WallModel, WallPlugin};
 use glam::{DVec2, DVec3};
 use serde::{Deserialize, Serialize};
-
-/// The physical parameters of a scene, derived once from its sections: what the
-/// interaction pass ([`ForceSpec`]), the equation of state ([`EosReference`]) and the
-/// simulation ([`SimParameters`]) share.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ResolvedParameters {
-    /// Space dimension.
-    pub dimension: usize,
-    /// Initial particle spacing dx, m.
-    pub spacing: f64,
-    /// Smoothing length h, m.
-    pub smoothing_length: f64,
-    /// Rest density ρ0, kg/m³.
-    pub density: f64,
-    /// Reference sound speed c0, m/s.
-    pub sound_speed: f64,
-    /// Kinematic viscosity ν, m²/s.
-    pub kinematic_viscosity: f64,
-    /// Gravity, m/s².
-    pub gravity: Vec<f64>,
-}
-
-impl ResolvedParameters {
-    /// The reference state of the equation of state.
-    pub fn eos_reference(&self) -> EosReference {
-        EosReference {
-            density: self.density,
-            sound_speed: self.sound_speed,
-        }
-    }
-}
 
 impl Scene {
     /// The scene's physical parameters, resolved (c0 from its factor, h from h/dx).
@@ -134,11 +104,6 @@ impl Scene {
             .map(|p| p.time_step_viscosity())
             .fold(0.0, f64::max);
         let parameters = SimParameters {
-            spacing: resolved.spacing,
-            smoothing_length: resolved.smoothing_length,
-            reference_density: resolved.density,
-            reference_sound_speed: resolved.sound_speed,
-            gravity: resolved.gravity.clone(),
             viscous_time_step_viscosity: self
                 .viscosity
                 .time_step_viscosity(resolved.kinematic_viscosity)
@@ -148,6 +113,8 @@ impl Scene {
             density_band: self.run.density_band,
             density_filter: self.density_filter,
             particle_shifting: self.particle_shifting,
+            spray_limits: self.spray_limits(),
+            physical: resolved,
         };
         let mut system = SphSystem::new(
             particles,
@@ -164,6 +131,28 @@ impl Scene {
             plugin: "initial state".into(),
             reason: e.to_string(),
         })
+    }
+
+    /// Where the fluid of an open tank becomes spray (see [`SprayLimits`]): the side walls'
+    /// outer faces, and 45 % of the tank height above its top (inside the grid's 50 %
+    /// headroom).
+    fn spray_limits(&self) -> Option<SprayLimits> {
+        if self.tank.roof {
+            return None;
+        }
+        let thickness = self.wall_layers() as f64 * self.resolution.spacing;
+        let up = self.dimension - 1;
+        let (lower, upper) = (0..self.dimension)
+            .map(|a| {
+                let size = self.tank.size[a];
+                if a == up {
+                    (f64::NEG_INFINITY, 1.45 * size)
+                } else {
+                    (-thickness, size + thickness)
+                }
+            })
+            .unzip();
+        Some(SprayLimits { lower, upper })
     }
 
     /// The neighbour grid: the tank with its wall layers and a kernel support around it, 50 %

@@ -16,10 +16,10 @@ mod geometry;
 pub mod overrides;
 pub mod schema;
 
-pub use build::{clone_via_json, ResolvedParameters};
+pub use crate::parameters::ResolvedParameters;
+pub use build::clone_via_json;
 pub use geometry::motion_reach;
 pub use overrides::{apply_override, one_line, parse_document};
-pub(crate) use schema::{check_non_negative, check_positive};
 pub use schema::{Block, OutputSpec, Physics, Resolution, RunControl, Tank, VTK_FIELDS};
 
 use crate::eos::EquationOfState;

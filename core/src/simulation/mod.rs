@@ -12,6 +12,7 @@ pub use system::SphSystem;
 
 use crate::error::RunError;
 use crate::integrator::{Integrator, OdeSystem};
+use crate::parameters::ResolvedParameters;
 use crate::vector::Vector;
 use crate::watchdogs::outside_domain;
 use serde::{Deserialize, Serialize};
@@ -40,28 +41,47 @@ pub enum MotionFrame {
 /// Fixed numerical parameters of a run.
 #[derive(Clone, Debug)]
 pub struct SimParameters {
-    /// Initial particle spacing dx, m.
-    pub spacing: f64,
-    /// Smoothing length h, m.
-    pub smoothing_length: f64,
-    /// Reference density ρ0.
-    pub reference_density: f64,
-    /// Reference sound speed c0.
-    pub reference_sound_speed: f64,
+    /// The physical parameters resolved from the scene (dx, h, ρ0, c0, ν, g).
+    pub physical: ResolvedParameters,
     /// Kinematic viscosity (for the viscous time-step criterion; 0 disables it).
     pub viscous_time_step_viscosity: f64,
     /// CFL number multiplying the time-step criteria.
     pub cfl: f64,
     /// A fixed time step instead of the adaptive one.
     pub fixed_time_step: Option<f64>,
-    /// Gravity.
-    pub gravity: Vec<f64>,
     /// Density band of the watchdog, as a fraction of ρ0 (e.g. 0.2 means 0.8–1.2 ρ0 passes).
     pub density_band: f64,
     /// Optional density re-initialisation.
     pub density_filter: Option<DensityFilter>,
     /// Optional particle shifting.
     pub particle_shifting: Option<ParticleShifting>,
+    /// Where fluid becomes spray, for a tank with an open top (none with a roof).
+    pub spray_limits: Option<SprayLimits>,
+}
+
+/// The box outside which a fluid particle of an open tank has left the tank over its top: per
+/// axis, in the tank frame, the outer faces of the side walls (the inner size plus the wall
+/// thickness on each side) and, on the vertical axis, the top of the neighbour grid. A
+/// particle cannot reach the far side of a side wall through it without first sitting inside
+/// the wall layers, which the run counts as a particle outside the tank (a leak); beyond the
+/// outer face it came over the top.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SprayLimits {
+    /// Lower bound per axis, m (−∞ on the vertical: a fluid particle below the floor leaked).
+    pub lower: Vec<f64>,
+    /// Upper bound per axis, m.
+    pub upper: Vec<f64>,
+}
+
+/// The fluid that left an open tank as spray and was taken out of the simulation.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct SprayRecord {
+    /// Particles removed.
+    pub particles: usize,
+    /// Their mass, kg (kg/m in 2D).
+    pub mass: f64,
+    /// Time of the first removal, s.
+    pub first_time: Option<f64>,
 }
 
 /// What bounds a time step.
@@ -140,6 +160,8 @@ pub struct Simulation<V: Vector> {
     pub time_steps: TimeStepStats,
     /// Stage timings.
     pub stage_times: StageTimes,
+    /// Fluid that left an open tank over its top.
+    pub spray: SprayRecord,
     pub(crate) boundary_moves: bool,
     /// Largest neighbour count of the initial state (a full kernel support).
     pub full_neighbours: u32,
@@ -173,6 +195,7 @@ impl<V: Vector> Simulation<V> {
                 ..Default::default()
             },
             stage_times: StageTimes::default(),
+            spray: SprayRecord::default(),
             boundary_moves,
             full_neighbours: 0,
             sort_cells: cells,
@@ -196,9 +219,9 @@ impl<V: Vector> Simulation<V> {
     /// max_j |μ_ij|), dt_f = sqrt(h / max|a_i|), dt_ν = 0.125 h² / ν; dt = CFL · min(...).
     pub fn adaptive_time_step(&self) -> (f64, TimeStepCriterion) {
         let p = &self.system.parameters;
-        let h = p.smoothing_length;
+        let h = p.physical.smoothing_length;
         let s = &self.system.last_stats;
-        let signal = s.max_signal_speed.max(p.reference_sound_speed);
+        let signal = s.max_signal_speed.max(p.physical.sound_speed);
         let dt_cfl = h / signal;
         let dt_force = if s.max_acceleration > 0.0 {
             (h / s.max_acceleration).sqrt()
@@ -220,6 +243,22 @@ impl<V: Vector> Simulation<V> {
             }
         }
         (p.cfl * best.0, best.1)
+    }
+
+    /// Sorts every particle, boundary included, by cell and evaluates the derivatives again
+    /// (after particles were removed: the boundary block moved). The integrator is not told
+    /// of this reordering: its per-particle history has the old length, and it restarts the
+    /// history when it sees the new one ([`Integrator::reorder`]).
+    pub(crate) fn resort_all(&mut self) -> Result<(), RunError> {
+        self.system
+            .sort(
+                true,
+                &mut self.sort_cells,
+                &mut self.sort_order,
+                &mut |_, _| {},
+            )
+            .map_err(|i| outside_domain(&self.system, self.step, self.time, i))?;
+        self.system.evaluate(self.time)
     }
 
     /// Advances one step, not beyond `limit` (an output time).
@@ -281,6 +320,7 @@ impl<V: Vector> Simulation<V> {
         // Every fourth step: a diverging particle stays non-finite or out of band, and the
         // check then costs under 2 % of a step.
         if self.step.is_multiple_of(WATCHDOG_INTERVAL) {
+            self.remove_spray()?;
             self.watchdogs()?;
         }
         self.stage_times.watchdogs += integrated.elapsed();

@@ -60,8 +60,8 @@ impl ParticleShifting {
             coefficient,
             max_fraction,
         } = *self;
-        crate::scene::check_positive("particle_shifting.coefficient", coefficient)?;
-        crate::scene::check_positive("particle_shifting.max_fraction", max_fraction)
+        crate::error::check_positive("particle_shifting.coefficient", coefficient)?;
+        crate::error::check_positive("particle_shifting.max_fraction", max_fraction)
     }
 }
 
@@ -114,8 +114,8 @@ impl<V: Vector> Simulation<V> {
         let nf = p.fluid_count;
         let radius = system.force.support_radius();
         let r2 = radius * radius;
-        let h = system.parameters.smoothing_length;
-        let dx = system.parameters.spacing;
+        let h = system.parameters.physical.smoothing_length;
+        let dx = system.parameters.physical.spacing;
         let force = &*system.force;
         let grid = &system.grid;
         self.shifts.resize(nf, V::ZERO);

@@ -61,7 +61,7 @@ impl<V: Vector> SphSystem<V> {
         frame: MotionFrame,
         parameters: SimParameters,
     ) -> Self {
-        let gravity = V::from_slice(&parameters.gravity);
+        let gravity = V::from_slice(&parameters.physical.gravity);
         let mut particles = particles;
         if wall.needs_viscous_velocity() {
             particles.viscous_velocity = vec![V::ZERO; particles.boundary_count()];
@@ -289,8 +289,8 @@ impl<V: Vector> OdeSystem for SphSystem<V> {
             position: &p.position,
             velocity: &p.velocity,
             mass: &p.mass,
-            spacing: self.parameters.spacing,
-            sound_speed: self.parameters.reference_sound_speed,
+            spacing: self.parameters.physical.spacing,
+            sound_speed: self.parameters.physical.sound_speed,
             kernel: &kernel,
             support_radius: force.support_radius(),
         };

@@ -6,7 +6,7 @@
 use crate::scenes::scene_text;
 use ressac_core::force::{FusedPass, PassInput};
 use ressac_core::kernel::KernelEval;
-use ressac_core::pair_terms::{ArtificialViscosity, DensityDiffusion};
+use ressac_core::pair_terms::{ArtificialViscosity, DensityDiffusion, WallFriction};
 use ressac_core::simulation::Simulation;
 use ressac_core::{DVec2, Scene};
 use ressac_kernels::WendlandC2;
@@ -89,6 +89,7 @@ pub fn hard_coded_pass(
             alpha: 0.1,
             beta: 0.0,
         },
+        wall_friction: WallFriction::new(spec.viscosity, spec.kinematic_viscosity),
         diffusion: DensityDiffusion {
             coefficient: 0.1 * spec.smoothing_length * spec.reference_sound_speed,
             // Fourtakas et al. (2019): ρ0 g / c0², the hydrostatic density gradient.

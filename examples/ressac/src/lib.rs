@@ -11,6 +11,7 @@
 //! - [`bench_case`]: the benchmark case of `benches/sph.rs` and `examples/step_scaling.rs`.
 
 pub mod bench_case;
+pub mod lobovsky;
 pub mod metrics;
 pub mod run;
 pub mod scenes;

@@ -70,6 +70,12 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Compare run folders of the Lobovsky (2014) dam break with the experiment: water
+    /// levels, impact time and wall pressures, as markdown.
+    Lobovsky {
+        /// Run folders of `examples/scenes/lobovsky_dam_break.toml`.
+        runs: Vec<PathBuf>,
+    },
     /// Run the stiff and extreme cases and write `stability.md`.
     Stability {
         /// Output folder.
@@ -160,6 +166,27 @@ fn report_outcome(result: Result<PathBuf, CliError>) -> ExitCode {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
+        Command::Lobovsky { runs } => {
+            for dir in runs {
+                match ressac_examples::metrics::GaugeTable::read(&dir.join("gauges.csv")) {
+                    Ok(table) => {
+                        let errors = ressac_examples::lobovsky::compare(&table, 1000.0);
+                        println!(
+                            "{}",
+                            ressac_examples::lobovsky::markdown(
+                                &dir.display().to_string(),
+                                &errors
+                            )
+                        );
+                    }
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        return ExitCode::from(2);
+                    }
+                }
+            }
+            ExitCode::SUCCESS
+        }
         Command::Stability {
             out,
             quick,

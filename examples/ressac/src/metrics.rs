@@ -173,7 +173,7 @@ pub fn rms_difference(a: &[(f64, f64)], b: &[(f64, f64)], t_max: f64) -> Option<
 
 /// The series' value at t, linear between samples; none outside it or across a gap of more
 /// than 0.05 s (empty cells).
-fn interpolate(series: &[(f64, f64)], t: f64) -> Option<f64> {
+pub fn interpolate(series: &[(f64, f64)], t: f64) -> Option<f64> {
     let k = series.partition_point(|(s, _)| *s < t);
     if k < series.len() && (series[k].0 - t).abs() < 1e-9 {
         return Some(series[k].1);

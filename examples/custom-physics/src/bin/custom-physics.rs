@@ -70,7 +70,7 @@ fn run(path: &std::path::Path, out: Option<PathBuf>, overrides: &[String]) -> Re
         system.force.support_radius(),
         sim.full_neighbours
     );
-    let rho0 = system.parameters.reference_density;
+    let rho0 = system.parameters.physical.density;
     println!(
         "  TaitBackground: {} pressure evaluations; p(ρ0) = {:.3} Pa, density at zero pressure {:.4} kg/m³",
         s.eos_particles,

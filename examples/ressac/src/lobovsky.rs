@@ -1,0 +1,301 @@
+//! Case 4, the dam break with wall pressures of Lobovsky et al. (2014, J. Fluids Struct. 48,
+//! H = 0.3 m): a run's water levels and wall pressures against the experiment, in the
+//! experiment's scaling `t* = t sqrt(g/H)`, `h/H`, `p/(ρ g H)`.
+//!
+//! - Water levels H1–H4 (`WaterLevel` gauges): the RMS of `h/H − h_exp/H` over the
+//!   experiment's samples with `t* ≤ 7` (the simulated level interpolated linearly), against
+//!   the mean of the two experimental series where there are two (H2–H4), and the share of
+//!   those samples where the simulated level lies inside the envelope of the two series.
+//! - Pressures P1–P4 (`PressureProbe` gauges with a sensor face): the impact time, the
+//!   first `t*` at which `p/(ρ g H)` reaches [`IMPACT_THRESHOLD`] at sensor 1; each sensor's
+//!   peak, raw and after a centred moving average over [`FILTER_WINDOW`] in t*; and its
+//!   plateau, the mean over [`PLATEAU`] (the robust part of one impact event out of 100).
+
+use crate::metrics::{rms_difference, GaugeTable};
+
+/// The experiment's water levels, as stored in `data/` with their source line.
+pub const WATER_LEVELS_CSV: &str = include_str!("../../data/lobovsky2014_H300_water_levels.csv");
+/// The experiment's wall pressures (impact event 5), as stored in `data/`.
+pub const PRESSURES_CSV: &str = include_str!("../../data/lobovsky2014_H300_pressure_event5.csv");
+
+/// Water depth H, m.
+pub const DEPTH: f64 = 0.3;
+/// `p/(ρ g H)` whose first crossing at sensor 1 is the impact time.
+pub const IMPACT_THRESHOLD: f64 = 0.5;
+/// Width of the moving average of the filtered peaks, in t*.
+pub const FILTER_WINDOW: f64 = 0.02;
+/// Window of the plateau mean, in t*.
+pub const PLATEAU: (f64, f64) = (3.0, 5.0);
+/// Last t* of the water-level errors.
+pub const LEVEL_END: f64 = 7.0;
+
+/// The water-level columns of the experiment, per gauge.
+const LEVEL_SERIES: [(&str, &[&str]); 4] = [
+    ("H1", &["H1_ETSIN01"]),
+    ("H2", &["H2_ETSIN01", "H2_ETSIN02"]),
+    ("H3", &["H3_ETSIN01", "H3_ETSIN02"]),
+    ("H4", &["H4_ETSIN01", "H4_ETSIN02"]),
+];
+/// The pressure columns of the experiment, per sensor.
+const PRESSURE_SERIES: [(&str, &str); 4] = [
+    ("P1", "p_sensor1_y3mm"),
+    ("P2", "p_sensor2_y15mm"),
+    ("P3", "p_sensor3_y30mm"),
+    ("P4", "p_sensor4_y80mm"),
+];
+
+/// One water-level gauge against the experiment.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct LevelError {
+    /// Gauge name (H1–H4).
+    pub gauge: String,
+    /// RMS of `h/H` against the experiment (mean of its series), `t* ≤ 7`.
+    pub rms: f64,
+    /// Share of the samples inside the two series' envelope (`None` for one series).
+    pub inside_envelope: Option<f64>,
+}
+
+/// One pressure sensor, simulated and measured.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct SensorComparison {
+    /// Sensor name (P1–P4).
+    pub sensor: String,
+    /// Raw peak `p/(ρ g H)`: simulated, measured.
+    pub peak_raw: (f64, f64),
+    /// Peak after the moving average.
+    pub peak_filtered: (f64, f64),
+    /// Plateau mean.
+    pub plateau: (f64, f64),
+}
+
+/// A run's comparison with the experiment.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct LobovskyErrors {
+    /// Water levels H1–H4.
+    pub levels: Vec<LevelError>,
+    /// Impact time at sensor 1 in t*: simulated (None if never reached), measured.
+    pub impact_time: (Option<f64>, f64),
+    /// Pressure sensors P1–P4.
+    pub sensors: Vec<SensorComparison>,
+}
+
+/// The columns of a data file (comment lines start with `#`).
+fn data_table(csv: &str) -> GaugeTable {
+    let text: String = csv
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    GaugeTable::parse(&text)
+}
+
+/// A run's series in the experiment's scaling: `t*` and `value · scale`.
+fn scaled(table: &GaugeTable, column: &str, scale: f64) -> Vec<(f64, f64)> {
+    let time_scale = (9.81 / DEPTH).sqrt();
+    table
+        .series(column)
+        .into_iter()
+        .map(|(t, v)| (t * time_scale, v * scale))
+        .collect()
+}
+
+/// The centred moving average of a series over `window` (in its abscissa).
+fn moving_average(series: &[(f64, f64)], window: f64) -> Vec<(f64, f64)> {
+    let (mut start, mut end, mut sum) = (0usize, 0usize, 0.0);
+    series
+        .iter()
+        .map(|&(t, _)| {
+            while end < series.len() && series[end].0 <= t + 0.5 * window {
+                sum += series[end].1;
+                end += 1;
+            }
+            while series[start].0 < t - 0.5 * window {
+                sum -= series[start].1;
+                start += 1;
+            }
+            (t, sum / (end - start) as f64)
+        })
+        .collect()
+}
+
+fn peak(series: &[(f64, f64)]) -> f64 {
+    series.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max)
+}
+
+fn mean_over(series: &[(f64, f64)], (from, to): (f64, f64)) -> f64 {
+    let values: Vec<f64> = series
+        .iter()
+        .filter(|p| p.0 >= from && p.0 <= to)
+        .map(|p| p.1)
+        .collect();
+    values.iter().sum::<f64>() / values.len().max(1) as f64
+}
+
+/// The share of the samples of `levels` (t*, h/H) inside the envelope of `series` at the
+/// same times, `t* ≤ 7`.
+fn share_inside(run: &[(f64, f64)], series: &[Vec<(f64, f64)>]) -> f64 {
+    let interpolate = crate::metrics::interpolate;
+    let (mut inside, mut total) = (0usize, 0usize);
+    for (k, &(t, _)) in series[0].iter().enumerate() {
+        if t > LEVEL_END {
+            break;
+        }
+        let Some(h) = interpolate(run, t) else {
+            continue;
+        };
+        let values: Vec<f64> = series
+            .iter()
+            .filter_map(|s| s.get(k).map(|p| p.1))
+            .collect();
+        let lo = values.iter().cloned().fold(f64::INFINITY, f64::min);
+        let hi = values.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        total += 1;
+        if h >= lo && h <= hi {
+            inside += 1;
+        }
+    }
+    inside as f64 / total.max(1) as f64
+}
+
+/// The comparison of a run's `gauges.csv` (columns H1–H4, P1–P4) with the experiment; the
+/// run's density is ρ (kg/m³).
+pub fn compare(run: &GaugeTable, density: f64) -> LobovskyErrors {
+    let levels_data = data_table(WATER_LEVELS_CSV);
+    let levels = LEVEL_SERIES
+        .iter()
+        .map(|(gauge, columns)| {
+            let simulated = scaled(run, gauge, 1.0 / DEPTH);
+            let series: Vec<Vec<(f64, f64)>> =
+                columns.iter().map(|c| levels_data.series(c)).collect();
+            let mean: Vec<(f64, f64)> = (0..series[0].len())
+                .map(|k| {
+                    let t = series[0][k].0;
+                    let sum: f64 = series.iter().map(|s| s[k].1).sum();
+                    (t, sum / series.len() as f64)
+                })
+                .collect();
+            LevelError {
+                gauge: gauge.to_string(),
+                rms: rms_difference(&simulated, &mean, LEVEL_END).unwrap_or(f64::NAN),
+                inside_envelope: (series.len() > 1).then(|| share_inside(&simulated, &series)),
+            }
+        })
+        .collect();
+    let pressure_data = data_table(PRESSURES_CSV);
+    let pressure_scale = 1.0 / (density * 9.81 * DEPTH);
+    let first_at =
+        |series: &[(f64, f64)]| series.iter().find(|p| p.1 >= IMPACT_THRESHOLD).map(|p| p.0);
+    let measured_p1 = pressure_data.series(PRESSURE_SERIES[0].1);
+    let impact_time = (
+        first_at(&scaled(run, "P1", pressure_scale)),
+        first_at(&measured_p1).unwrap_or(f64::NAN),
+    );
+    let sensors = PRESSURE_SERIES
+        .iter()
+        .map(|(sensor, column)| {
+            let simulated = scaled(run, sensor, pressure_scale);
+            let measured = pressure_data.series(column);
+            SensorComparison {
+                sensor: sensor.to_string(),
+                peak_raw: (peak(&simulated), peak(&measured)),
+                peak_filtered: (
+                    peak(&moving_average(&simulated, FILTER_WINDOW)),
+                    peak(&moving_average(&measured, FILTER_WINDOW)),
+                ),
+                plateau: (
+                    mean_over(&simulated, PLATEAU),
+                    mean_over(&measured, PLATEAU),
+                ),
+            }
+        })
+        .collect();
+    LobovskyErrors {
+        levels,
+        impact_time,
+        sensors,
+    }
+}
+
+/// The comparison as a markdown section.
+pub fn markdown(name: &str, errors: &LobovskyErrors) -> String {
+    let mut text = format!(
+        "### {name}\n\n| gauge | RMS of h/H (t* ≤ 7) | inside the two series |\n|---|---|---|\n"
+    );
+    for l in &errors.levels {
+        let inside = l
+            .inside_envelope
+            .map_or("–".to_string(), |s| format!("{:.0} %", 100.0 * s));
+        text += &format!("| {} | {:.3} | {inside} |\n", l.gauge, l.rms);
+    }
+    let (simulated, measured) = errors.impact_time;
+    text += &format!(
+        "\nImpact at sensor 1 (p/(ρgH) ≥ {IMPACT_THRESHOLD}): t* = {} (experiment {measured:.3}).\n\n",
+        simulated.map_or("never".to_string(), |t| format!("{t:.3}"))
+    );
+    text += &format!(
+        "| sensor | peak raw | peak, {FILTER_WINDOW} t* average | plateau t* = {}–{} |\n|---|---|---|---|\n",
+        PLATEAU.0, PLATEAU.1
+    );
+    for s in &errors.sensors {
+        text += &format!(
+            "| {} | {:.2} (exp {:.2}) | {:.2} (exp {:.2}) | {:.3} (exp {:.3}) |\n",
+            s.sensor,
+            s.peak_raw.0,
+            s.peak_raw.1,
+            s.peak_filtered.0,
+            s.peak_filtered.1,
+            s.plateau.0,
+            s.plateau.1
+        );
+    }
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_experiment_compared_with_itself_has_no_error() {
+        // A "run" that is the experiment: levels in metres and pressures in pascals.
+        let levels = data_table(WATER_LEVELS_CSV);
+        let pressures = data_table(PRESSURES_CSV);
+        let t_scale = (9.81 / DEPTH).sqrt();
+        let mut text = String::from("t,H1,H2,H3,H4,P1,P2,P3,P4\n");
+        for row in &pressures.rows {
+            let t_star = row[0].unwrap();
+            let level = |c: &str| {
+                crate::metrics::interpolate(&levels.series(c), t_star).unwrap_or(0.0) * DEPTH
+            };
+            let p = |k: usize| row[k].unwrap() * 1000.0 * 9.81 * DEPTH;
+            text += &format!(
+                "{},{},{},{},{},{},{},{},{}\n",
+                t_star / t_scale,
+                level("H1_ETSIN01"),
+                level("H2_ETSIN01"),
+                level("H3_ETSIN01"),
+                level("H4_ETSIN01"),
+                p(1),
+                p(2),
+                p(4),
+                p(5)
+            );
+        }
+        let errors = compare(&GaugeTable::parse(&text), 1000.0);
+        let (simulated, measured) = errors.impact_time;
+        assert!((simulated.unwrap() - measured).abs() < 1e-9);
+        assert!((measured - 2.445).abs() < 0.01, "{measured}");
+        for s in &errors.sensors {
+            assert!((s.plateau.0 / s.plateau.1 - 1.0).abs() < 1e-6, "{s:?}");
+        }
+        // P3 and P4 plateaus as the issue quotes them from the data.
+        assert!((errors.sensors[2].plateau.1 - 0.639).abs() < 1e-3);
+        assert!((errors.sensors[3].plateau.1 - 0.533).abs() < 1e-3);
+        // H1 against its one series: only the interpolation error between samples.
+        assert!(errors.levels[0].rms < 0.01, "{:?}", errors.levels[0]);
+        // H2-H4 follow series 01, which lies on the envelope's edge: inside (edges count).
+        for l in &errors.levels[1..] {
+            assert!(l.inside_envelope.unwrap() > 0.9, "{l:?}");
+        }
+    }
+}
