@@ -1,0 +1,125 @@
+//! [`run`]: the time loop that advances a [`Simulation`] to the scene's end time, landing
+//! exactly on every output instant, and writes the run folder.
+
+use std::path::Path;
+use std::time::Instant;
+
+use super::record::{is_event, Recorder};
+use super::{summary, Simulation, StepStats, VofSummary};
+use crate::output;
+use crate::scene::VofScene;
+use crate::VofError;
+
+/// Step statistics accumulated over a run, for `summary.json`.
+pub(super) struct StepTotals {
+    pub(super) solves: usize,
+    pub(super) iters_total: usize,
+    pub(super) iters_max: usize,
+    pub(super) res_max: f64,
+    pub(super) clip_max: f64,
+    pub(super) clip_total: f64,
+    pub(super) dt_min: f64,
+    pub(super) dt_max: f64,
+    pub(super) max_speed: f64,
+}
+
+impl StepTotals {
+    fn new() -> Self {
+        StepTotals {
+            solves: 0,
+            iters_total: 0,
+            iters_max: 0,
+            res_max: 0.0,
+            clip_max: 0.0,
+            clip_total: 0.0,
+            dt_min: f64::INFINITY,
+            dt_max: 0.0,
+            max_speed: 0.0,
+        }
+    }
+
+    /// Adds one step of size `dt`, after which the largest face speed is `speed`.
+    fn add(&mut self, st: &StepStats, dt: f64, speed: f64) {
+        self.solves += 1;
+        self.iters_total += st.pressure.iterations;
+        self.iters_max = self.iters_max.max(st.pressure.iterations);
+        self.res_max = self.res_max.max(st.pressure.relative_residual);
+        self.clip_max = self.clip_max.max(st.clip.max);
+        self.clip_total += st.clip.total;
+        self.dt_min = self.dt_min.min(dt);
+        self.dt_max = self.dt_max.max(dt);
+        self.max_speed = self.max_speed.max(speed);
+    }
+}
+
+/// The next instant after `t` that must be hit exactly: the end, the next gauge row or
+/// snapshot, the next profile time, the tank stop.
+fn next_instant(scene: &VofScene, profiles: &[f64], t: f64) -> f64 {
+    let next_mult = |iv: f64| ((t / iv + 1e-9).floor() + 1.0) * iv;
+    let mut t_next = scene.end_time.min(next_mult(scene.gauge_interval));
+    if scene.vtk_interval > 0.0 {
+        t_next = t_next.min(next_mult(scene.vtk_interval));
+    }
+    for &tp in profiles {
+        if tp > t + 1e-12 {
+            t_next = t_next.min(tp);
+        }
+    }
+    if let Some(m) = scene.motion {
+        if m.t_stop > t + 1e-12 {
+            t_next = t_next.min(m.t_stop);
+        }
+    }
+    t_next
+}
+
+/// The stable step `dt` from `t`, shortened to land on `t_next` (halving the remaining
+/// interval rather than leaving a sliver shorter than half a step).
+fn clamp_dt(t: f64, dt: f64, t_next: f64) -> f64 {
+    if t + dt > t_next - 1e-12 {
+        t_next - t
+    } else if t + 1.5 * dt > t_next {
+        0.5 * (t_next - t)
+    } else {
+        dt
+    }
+}
+
+/// Runs a scene to its end, writing the run folder into `out_dir`; `progress(t, end_time)`
+/// is called at every gauge row.
+pub fn run(
+    scene: &VofScene,
+    out_dir: &Path,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Result<VofSummary, VofError> {
+    scene.validate()?;
+    std::fs::create_dir_all(out_dir).map_err(|e| output::io_err(out_dir, e))?;
+    let wall = Instant::now();
+    let mut sim = Simulation::new(scene)?;
+    let mut rec = Recorder::new(scene, out_dir, &sim)?;
+    let end = scene.end_time;
+    let mut totals = StepTotals::new();
+    rec.observe(&sim)?;
+    progress(0.0, end);
+    while sim.t < end - 1e-12 {
+        let t = sim.t;
+        let t_next = next_instant(scene, &rec.profiles, t);
+        let dt = clamp_dt(t, sim.stable_dt(), t_next);
+        let st = sim.step(dt)?;
+        if (sim.t - t_next).abs() < 1e-9 {
+            sim.t = t_next;
+        }
+        totals.add(&st, dt, sim.max_speed());
+        let before = sim.t;
+        rec.observe(&sim)?;
+        if is_event(before, scene.gauge_interval) {
+            progress(before, end);
+        }
+    }
+    rec.finish()?;
+    let wall_time = wall.elapsed().as_secs_f64();
+    let summary = summary::summarize(scene, &sim, rec, &totals, wall_time)?;
+    let json = serde_json::to_string_pretty(&summary).map_err(|e| VofError::Io(e.to_string()))?;
+    output::write_file(&out_dir.join("summary.json"), &json)?;
+    Ok(summary)
+}
