@@ -293,9 +293,12 @@ mod tests {
         assert!((errors.sensors[3].plateau.1 - 0.533).abs() < 1e-3);
         // H1 against its one series: only the interpolation error between samples.
         assert!(errors.levels[0].rms < 0.01, "{:?}", errors.levels[0]);
-        // H2-H4 follow series 01, which lies on the envelope's edge: inside (edges count).
+        // H2-H4 follow series 01, which is one edge of the envelope: re-sampled at the
+        // pressure file's times and back, part of it falls a hair outside (76 % inside at H2),
+        // while a level off both series by 0.1 H would be inside for none.
         for l in &errors.levels[1..] {
-            assert!(l.inside_envelope.unwrap() > 0.9, "{l:?}");
+            assert!(l.inside_envelope.unwrap() > 0.6, "{l:?}");
+            assert!(l.rms < 0.05, "{l:?}");
         }
     }
 }
