@@ -124,6 +124,28 @@ impl<V: Vector> SphSystem<V> {
     }
 
     /// Moves the wall particles of the tank (body 0) to X(t) in the moving-wall frame.
+    /// The interaction pass's read-only input for the current particle state, with the wall
+    /// model's flags and the given body acceleration (see [`Self::body_acceleration`]).
+    pub fn pass_input(&self, body_acceleration: V) -> PassInput<'_, V> {
+        let p = &self.particles;
+        PassInput {
+            grid: &self.grid,
+            fluid_count: p.fluid_count,
+            position: &p.position,
+            velocity: &p.velocity,
+            density: &p.density,
+            pressure: &p.pressure,
+            pressure_term: &p.pressure_term,
+            sound_speed: &p.sound_speed,
+            mass: &p.mass,
+            body_acceleration,
+            boundary_in_sums: self.wall.boundary_in_sums(),
+            boundary_density_evolves: self.wall.boundary_density_evolves(),
+            wall_viscosity: self.wall.wall_viscosity(),
+            viscous_velocity: &p.viscous_velocity,
+        }
+    }
+
     fn apply_motion(&mut self, t: f64) {
         let (Some(motion), MotionFrame::MovingWalls) = (&self.motion, self.frame) else {
             return;
@@ -255,32 +277,28 @@ impl<V: Vector> OdeSystem for SphSystem<V> {
         }
         let interaction_start = Instant::now();
         self.boundary_time += interaction_start - started;
+        // The pass writes into buffers taken out of the particle store for its duration, so
+        // that its input is the same read-only view that benchmarks and tests build.
+        let mut acceleration = std::mem::take(&mut self.particles.acceleration);
+        let mut density_rate = std::mem::take(&mut self.particles.density_rate);
+        let mut neighbours = std::mem::take(&mut self.particles.neighbours);
+        let stats = {
+            let input = self.pass_input(body_acceleration);
+            let mut output = PassOutput {
+                acceleration: &mut acceleration,
+                density_rate: &mut density_rate,
+                neighbours: &mut neighbours,
+            };
+            let stats = force.evaluate(&input, &mut output);
+            for pass in &self.extra_passes {
+                pass.add(&input, force.support_radius(), &mut output);
+            }
+            stats
+        };
         let p = &mut self.particles;
-        let input = PassInput {
-            grid: &self.grid,
-            fluid_count: p.fluid_count,
-            position: &p.position,
-            velocity: &p.velocity,
-            density: &p.density,
-            pressure: &p.pressure,
-            pressure_term: &p.pressure_term,
-            sound_speed: &p.sound_speed,
-            mass: &p.mass,
-            body_acceleration,
-            boundary_in_sums: self.wall.boundary_in_sums(),
-            boundary_density_evolves: self.wall.boundary_density_evolves(),
-            wall_viscosity: self.wall.wall_viscosity(),
-            viscous_velocity: &p.viscous_velocity,
-        };
-        let mut output = PassOutput {
-            acceleration: &mut p.acceleration,
-            density_rate: &mut p.density_rate,
-            neighbours: &mut p.neighbours,
-        };
-        let stats = force.evaluate(&input, &mut output);
-        for pass in &self.extra_passes {
-            pass.add(&input, force.support_radius(), &mut output);
-        }
+        p.acceleration = acceleration;
+        p.density_rate = density_rate;
+        p.neighbours = neighbours;
         let wall_start = Instant::now();
         self.interaction_time += wall_start - interaction_start;
         let forces = WallForces {

@@ -57,24 +57,8 @@ fn case_with(
 /// The interaction pass's input for the simulation's current state, with the flags of its
 /// wall model and the body acceleration at its current time.
 pub fn pass_input(sim: &Simulation<DVec2>) -> PassInput<'_, DVec2> {
-    let s = &sim.system;
-    let p = &s.particles;
-    PassInput {
-        grid: &s.grid,
-        fluid_count: p.fluid_count,
-        position: &p.position,
-        velocity: &p.velocity,
-        density: &p.density,
-        pressure: &p.pressure,
-        pressure_term: &p.pressure_term,
-        sound_speed: &p.sound_speed,
-        mass: &p.mass,
-        body_acceleration: s.body_acceleration(sim.time),
-        boundary_in_sums: s.wall.boundary_in_sums(),
-        boundary_density_evolves: s.wall.boundary_density_evolves(),
-        wall_viscosity: s.wall.wall_viscosity(),
-        viscous_velocity: &p.viscous_velocity,
-    }
+    sim.system
+        .pass_input(sim.system.body_acceleration(sim.time))
 }
 
 /// The interaction pass of [`dam_break`] with its plugins chosen in Rust code instead of in

@@ -1,10 +1,9 @@
 //! Running a scene file, SPH or VOF (from its `method`), into a run folder whose
 //! `summary.json` carries the case's errors; reusing a recorded run of a series.
 //!
-//! An SPH run's errors are added through the summary hook of
-//! [`ressac_core::run::run_scene_with_summary_hook`], so its `summary.json` is written once.
-//! The VOF solver (`ressac-vof`, which does not depend on the core) writes its own
-//! `summary.json`; its errors are added by reading, completing and rewriting that file.
+//! A run's errors are added through the summary hook of its solver
+//! ([`ressac_core::run::run_scene_with_summary_hook`] for SPH,
+//! [`ressac_vof::run_with_summary_hook`] for VOF), so its `summary.json` is written once.
 
 use crate::metrics::{case_errors, CaseReference};
 use crate::CliError;
@@ -97,24 +96,30 @@ fn run_vof(
     scene
         .validate()
         .map_err(|e| CliError::Input(e.to_string()))?;
-    let mut vof_progress = |t: f64, end: f64| progress(t, end);
-    ressac_vof::run(&scene, out, &mut vof_progress)
-        .map_err(|e| CliError::Stopped(e.to_string()))?;
     let reference = scene.water.first().map(|w| CaseReference {
         case: scene.case.name().to_string(),
         column_width: w.x_max - w.x_min,
         tank_width: scene.obstacle.first().map_or(scene.tank.width, |o| o.x_min),
         gravity: scene.fluids.gravity.abs(),
     });
-    let mut summary = read_summary(out)?;
-    if reference.is_some() {
-        summary["errors"] =
-            serde_json::to_value(errors_of(out, reference.as_ref())?).expect("errors serialise");
-        let path = out.join("summary.json");
-        std::fs::write(&path, serde_json::to_string_pretty(&summary).expect("json"))
-            .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+    let mut vof_progress = |t: f64, end: f64| progress(t, end);
+    let mut error_failure = None;
+    let summary =
+        ressac_vof::run_with_summary_hook(&scene, out, &mut vof_progress, &mut |summary, dir| {
+            if reference.is_some() {
+                match errors_of(dir, reference.as_ref()) {
+                    Ok(errors) => {
+                        summary.errors = serde_json::to_value(errors).expect("errors serialise")
+                    }
+                    Err(e) => error_failure = Some(e),
+                }
+            }
+        })
+        .map_err(|e| CliError::Stopped(e.to_string()))?;
+    if let Some(e) = error_failure {
+        return Err(e);
     }
-    Ok(summary)
+    Ok(serde_json::to_value(&summary).expect("summary serialises"))
 }
 
 /// The errors of the run in `dir` against its case's data (none without a case).

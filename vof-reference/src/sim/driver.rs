@@ -92,6 +92,18 @@ pub fn run(
     out_dir: &Path,
     progress: &mut dyn FnMut(f64, f64),
 ) -> Result<VofSummary, VofError> {
+    run_with_summary_hook(scene, out_dir, progress, &mut |_, _| {})
+}
+
+/// [`run`], with `hook` called on the finished summary (and the output folder, whose gauge
+/// files are complete) before `summary.json` is written, so a caller can add what it
+/// computes from the output (for example errors against experiment) in one write.
+pub fn run_with_summary_hook(
+    scene: &VofScene,
+    out_dir: &Path,
+    progress: &mut dyn FnMut(f64, f64),
+    hook: &mut dyn FnMut(&mut VofSummary, &Path),
+) -> Result<VofSummary, VofError> {
     scene.validate()?;
     std::fs::create_dir_all(out_dir).map_err(|e| output::io_err(out_dir, e))?;
     let wall = Instant::now();
@@ -118,7 +130,8 @@ pub fn run(
     }
     rec.finish()?;
     let wall_time = wall.elapsed().as_secs_f64();
-    let summary = summary::summarize(scene, &sim, rec, &totals, wall_time)?;
+    let mut summary = summary::summarize(scene, &sim, rec, &totals, wall_time)?;
+    hook(&mut summary, out_dir);
     let json = serde_json::to_string_pretty(&summary).map_err(|e| VofError::Io(e.to_string()))?;
     output::write_file(&out_dir.join("summary.json"), &json)?;
     Ok(summary)

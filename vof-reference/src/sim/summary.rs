@@ -70,6 +70,10 @@ pub struct VofSummary {
     /// How each gauge is measured.
     pub gauge_definitions: serde_json::Value,
     pub files: Vec<String>,
+    /// Errors against the case's reference data, filled in by the caller's summary hook (see
+    /// [`run_with_summary_hook`](crate::run_with_summary_hook)); this crate computes none.
+    #[serde(skip_serializing_if = "serde_json::Value::is_null")]
+    pub errors: serde_json::Value,
 }
 
 fn gauge_definitions(scene: &VofScene) -> serde_json::Value {
@@ -196,5 +200,6 @@ pub(super) fn summarize(
         air_pocket: (scene.case == Case::Obstacle).then_some(rec.pockets),
         gauge_definitions: gauge_definitions(scene),
         files: rec.files,
+        errors: serde_json::Value::Null,
     })
 }
