@@ -176,6 +176,8 @@ fn build_gauges<V: Vector>(scene: &Scene) -> Vec<Box<dyn Gauge<V>>> {
 #[derive(Default)]
 pub(crate) struct Diagnostics {
     pub(crate) max_density_variation: f64,
+    /// (t, the bulk |ρ/ρ0 − 1| of [`bulk_variation`]) at every gauge sample, in time order.
+    pub(crate) density_variation_samples: Vec<(f64, f64)>,
     pub(crate) max_outside_tank: usize,
     pub(crate) initial_mass: f64,
     pub(crate) final_mass: f64,
@@ -185,18 +187,62 @@ pub(crate) struct Diagnostics {
     pub(crate) max_energy_growth: f64,
 }
 
+impl Diagnostics {
+    /// The largest bulk density variation that the flow holds at every gauge sample of some
+    /// interval of length `window`: the largest, over the samples, of the smallest variation
+    /// in the `window` that follows it (the smallest of the whole run when it is shorter). An
+    /// impact peak shorter than `window` does not count.
+    pub(crate) fn sustained_density_variation(&self, window: f64) -> f64 {
+        let samples = &self.density_variation_samples;
+        let Some(&(last_time, _)) = samples.last() else {
+            return 0.0;
+        };
+        let smallest_from = |start: usize| {
+            let end_time = samples[start].0 + window;
+            samples[start..]
+                .iter()
+                .take_while(|(t, _)| *t <= end_time)
+                .map(|&(_, v)| v)
+                .fold(f64::INFINITY, f64::min)
+        };
+        if samples[0].0 + window > last_time {
+            return smallest_from(0);
+        }
+        (0..samples.len())
+            .take_while(|&i| samples[i].0 + window <= last_time)
+            .map(smallest_from)
+            .fold(0.0, f64::max)
+    }
+}
+
+/// The |ρ/ρ0 − 1| that all but [`OUTLIER_SHARE`] of the fluid particles stay below (0 with no
+/// fluid): the flow's compression, without the few particles squeezed at a wall or an impact.
+fn bulk_variation(variations: &mut [f64]) -> f64 {
+    if variations.is_empty() {
+        return 0.0;
+    }
+    let rank = ((1.0 - OUTLIER_SHARE) * (variations.len() - 1) as f64).round() as usize;
+    *variations.select_nth_unstable_by(rank, f64::total_cmp).1
+}
+
+/// Share of the fluid particles left out of a sample's density variation.
+pub const OUTLIER_SHARE: f64 = 0.01;
+
 fn sample_diagnostics<V: Vector>(view: &GaugeView<V>, diagnostics: &mut Diagnostics) {
     let p = view.particles;
     let rho0 = view.reference_density;
     let size = view.tank_size;
     let mut variation: f64 = 0.0;
+    let mut variations = Vec::with_capacity(p.fluid_count);
     let mut outside = 0;
     let slack = 0.5 * view.spacing;
     // Mechanical energy Σ ½ m v² − m g·x (laboratory frame) and mass, in the same pass.
     let mut energy = 0.0;
     let mut mass = 0.0;
     for i in 0..p.fluid_count {
-        variation = variation.max((p.density[i] / rho0 - 1.0).abs());
+        let v = (p.density[i] / rho0 - 1.0).abs();
+        variation = variation.max(v);
+        variations.push(v);
         let x = view.tank_position(i);
         let out = (0..V::DIM).any(|a| {
             let c = x.component(a);
@@ -216,6 +262,9 @@ fn sample_diagnostics<V: Vector>(view: &GaugeView<V>, diagnostics: &mut Diagnost
     diagnostics.energy_drift = (energy - initial) / diagnostics.energy_scale;
     diagnostics.max_energy_growth = diagnostics.max_energy_growth.max(diagnostics.energy_drift);
     diagnostics.max_density_variation = diagnostics.max_density_variation.max(variation);
+    diagnostics
+        .density_variation_samples
+        .push((view.time, bulk_variation(&mut variations)));
     diagnostics.max_outside_tank = diagnostics.max_outside_tank.max(outside);
     diagnostics.final_mass = mass;
 }

@@ -70,6 +70,12 @@ pub struct Summary {
     pub errors: CaseErrors,
 }
 
+/// Sustained density variation above which a run warns that its sound speed is too low.
+/// A sound speed c0 = 10 √(g H) keeps the hydrostatic compression at g H / c0² = 1 %
+/// (Monaghan 1994, J. Comput. Phys. 110); the flow may add as much again before the weakly
+/// compressible assumption is in doubt.
+pub const SUSTAINED_DENSITY_VARIATION_LIMIT: f64 = 0.02;
+
 impl Summary {
     /// The summary of a run that ended after `wall_time` (with `failure` if it stopped); its
     /// `errors` are left empty for the caller.
@@ -98,12 +104,17 @@ impl Summary {
             0.0
         };
         let mut warnings = scene.warnings();
-        if diagnostics.max_density_variation > 0.01 {
+        // The window is the gravity time √(H/g) of the depth H that sets c0.
+        let window = (scene.water_height() / scene.gravity_magnitude().max(1e-300)).sqrt();
+        let sustained_density_variation = diagnostics.sustained_density_variation(window);
+        if sustained_density_variation > SUSTAINED_DENSITY_VARIATION_LIMIT {
             warnings.push(format!(
-            "density varied by {:.1} % (more than 1 %): the sound speed c0 = {:.2} m/s is too low for this flow to be weakly compressible",
-            100.0 * diagnostics.max_density_variation,
-            system.parameters.physical.sound_speed
-        ));
+                "density varied by more than {:.1} % for {:.3} s (limit {:.0} % held for √(H/g)): the sound speed c0 = {:.2} m/s is too low for this flow to be weakly compressible; raise physics.sound_speed_factor",
+                100.0 * sustained_density_variation,
+                window,
+                100.0 * SUSTAINED_DENSITY_VARIATION_LIMIT,
+                system.parameters.physical.sound_speed
+            ));
         }
         Summary {
             scene: scene.name.clone(),
@@ -135,6 +146,7 @@ impl Summary {
                 energy_drift: diagnostics.energy_drift,
                 max_energy_growth: diagnostics.max_energy_growth,
                 max_density_variation: diagnostics.max_density_variation,
+                sustained_density_variation,
                 max_particles_outside_tank: diagnostics.max_outside_tank,
                 spray: sim.spray.clone(),
                 min_neighbours: system.last_stats.min_neighbours.1,
@@ -389,6 +401,11 @@ pub struct DiagnosticsSummary {
     pub max_energy_growth: f64,
     /// The largest |ρ/ρ0 − 1| of a fluid particle.
     pub max_density_variation: f64,
+    /// The largest density variation that the flow holds for a gravity time √(H/g) (H the
+    /// depth that sets c0), each sample's variation being the |ρ/ρ0 − 1| that 99 % of the
+    /// fluid particles stay below: what the sound-speed warning reads.
+    #[serde(default)]
+    pub sustained_density_variation: f64,
     /// The largest number of fluid particles outside the tank (through a wall or inside its
     /// layers; fluid above an open top is not outside).
     pub max_particles_outside_tank: usize,

@@ -1,6 +1,6 @@
 //! The sum-of-sines motion law (the sloshing law of case 1 is two terms).
 
-use ressac_core::motion::Motion;
+use ressac_core::motion::{Motion, VelocityJump};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -17,9 +17,11 @@ pub struct Sinusoid {
     pub phase: f64,
 }
 
-/// `X(t) = Σ_k A_k sin(2π f_k t + φ_k)` along `axis` for `start ≤ t ≤ end`, zero outside.
-/// Case 1 (Corrigan 1994): `A (sin 2π f1 t − sin 2π f2 t)`, A = 7.5 mm, f1 = 1.598 Hz,
-/// f2 = 1.307 Hz, 0 ≤ t ≤ 3.43 s.
+/// `X(t) = X0 + Σ_k A_k sin(2π f_k (t − start) + φ_k)` along `axis` for `start ≤ t ≤ end`;
+/// before `start` the tank rests at X(start), after `end` at X(end), so X is continuous and
+/// its velocity jumps at `start` and `end` (listed by `velocity_jumps`). Case 1 (Corrigan
+/// 1994): `A (sin 2π f1 t − sin 2π f2 t)`, A = 7.5 mm, f1 = 1.598 Hz, f2 = 1.307 Hz,
+/// 0 ≤ t ≤ 3.43 s (an impulsive start at X'(0⁺) = 2πA (f1 − f2) and stop).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SumOfSines {
@@ -33,6 +35,9 @@ pub struct SumOfSines {
     pub start: f64,
     /// End of the window, s.
     pub end: f64,
+    /// Constant displacement X0, m (the tank's position at rest when all phases are 0).
+    #[serde(default)]
+    pub offset: f64,
 }
 
 impl SumOfSines {
@@ -42,12 +47,10 @@ impl SumOfSines {
         v
     }
     fn active(&self, t: f64) -> bool {
-        t >= self.start && t <= self.end
+        t >= self.start && t < self.end
     }
-    fn sum(&self, t: f64, derivative: u32) -> f64 {
-        if !self.active(t) {
-            return 0.0;
-        }
+    /// The d-th derivative of the sum of the terms at t, without the window.
+    fn terms_derivative(&self, t: f64, derivative: u32) -> f64 {
         self.terms
             .iter()
             .map(|s| {
@@ -63,6 +66,15 @@ impl SumOfSines {
             })
             .sum()
     }
+    fn sum(&self, t: f64, derivative: u32) -> f64 {
+        if derivative == 0 {
+            return self.offset + self.terms_derivative(t.clamp(self.start, self.end), 0);
+        }
+        if !self.active(t) {
+            return 0.0;
+        }
+        self.terms_derivative(t, derivative)
+    }
 }
 
 #[typetag::serde(name = "SumOfSines")]
@@ -75,6 +87,19 @@ impl Motion for SumOfSines {
     }
     fn acceleration(&self, t: f64) -> [f64; 3] {
         self.along(self.sum(t, 2))
+    }
+    fn velocity_jumps(&self) -> Vec<VelocityJump> {
+        [
+            (self.start, self.terms_derivative(self.start, 1)),
+            (self.end, -self.terms_derivative(self.end, 1)),
+        ]
+        .into_iter()
+        .filter(|&(_, jump)| jump != 0.0)
+        .map(|(time, jump)| VelocityJump {
+            time,
+            jump: self.along(jump),
+        })
+        .collect()
     }
 }
 
@@ -99,6 +124,7 @@ mod tests {
             axis: 0,
             start: 0.0,
             end: 3.43,
+            offset: 0.0,
         }
     }
 
@@ -116,12 +142,46 @@ mod tests {
             .map(|k| m.displacement(k as f64 * 1e-3)[0].abs())
             .fold(0.0, f64::max);
         assert!((peak - 0.015).abs() < 1e-3, "peak {peak}");
-        assert_eq!(m.displacement(3.5)[0], 0.0);
+        // The tank rests where it stopped.
+        assert_eq!(m.displacement(3.5)[0], m.displacement(3.43)[0]);
+        assert_eq!(m.velocity(3.5)[0], 0.0);
         // derivatives consistent with finite differences
         let (t, e) = (1.1, 1e-5);
         let fd_v = (m.displacement(t + e)[0] - m.displacement(t - e)[0]) / (2.0 * e);
         let fd_a = (m.velocity(t + e)[0] - m.velocity(t - e)[0]) / (2.0 * e);
         assert!((fd_v - m.velocity(t)[0]).abs() < 1e-7);
         assert!((fd_a - m.acceleration(t)[0]).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_window_with_an_offset_is_continuous_and_lists_its_velocity_jumps() {
+        let m = SumOfSines {
+            terms: vec![Sinusoid {
+                amplitude: 0.01,
+                frequency: 1.0,
+                phase: 0.5,
+            }],
+            axis: 1,
+            start: 0.2,
+            end: 0.7,
+            offset: 0.03,
+        };
+        let x = |t: f64| m.displacement(t)[1];
+        let rest_before = 0.03 + 0.01 * 0.5f64.sin();
+        assert!((x(0.0) - rest_before).abs() < 1e-15);
+        assert!((x(0.2) - rest_before).abs() < 1e-15);
+        let stop = 0.03 + 0.01 * (2.0 * PI * 0.5 + 0.5).sin();
+        assert!((x(0.7) - stop).abs() < 1e-15 && (x(5.0) - stop).abs() < 1e-15);
+        assert_eq!(m.displacement(0.4)[0], 0.0, "only the motion's axis moves");
+        assert_eq!(m.velocity(0.1)[1], 0.0);
+        assert_eq!(m.velocity(0.7)[1], 0.0);
+        let jumps = m.velocity_jumps();
+        assert_eq!(jumps.len(), 2);
+        let w = 2.0 * PI;
+        assert_eq!(jumps[0].time, 0.2);
+        assert!((jumps[0].jump[1] - 0.01 * w * 0.5f64.cos()).abs() < 1e-12);
+        assert!((jumps[0].jump[1] - m.velocity(0.2)[1]).abs() < 1e-15);
+        assert_eq!(jumps[1].time, 0.7);
+        assert!((jumps[1].jump[1] + 0.01 * w * (w * 0.5 + 0.5).cos()).abs() < 1e-12);
     }
 }

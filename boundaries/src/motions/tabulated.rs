@@ -1,11 +1,12 @@
 //! A motion tabulated in a CSV file (`t,x` or `t,x,y`), interpolated linearly.
 
-use ressac_core::motion::Motion;
+use ressac_core::motion::{Motion, VelocityJump};
 use serde::{Deserialize, Serialize};
 
 /// A displacement `X(t)` tabulated in a CSV file with a header and columns `t,x` (or
 /// `t,x,y`), interpolated linearly; velocity and acceleration by central differences of the
-/// table. Zero before the first and after the last row's values are held.
+/// table. Before the first row and after the last, the tank rests at that row's position (the
+/// velocity jumps there are listed by `velocity_jumps`).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(try_from = "TabulatedFile", into = "TabulatedFile")]
 pub struct Tabulated {
@@ -86,6 +87,10 @@ impl TryFrom<TabulatedFile> for Tabulated {
 }
 
 impl Tabulated {
+    /// Whether t lies before the first or after the last row (the tank rests there).
+    fn at_rest(&self, t: f64) -> bool {
+        t < self.times[0] || t >= self.times[self.times.len() - 1]
+    }
     fn interpolate(&self, t: f64, series: impl Fn(usize) -> [f64; 3]) -> [f64; 3] {
         let n = self.times.len();
         if t <= self.times[0] {
@@ -114,13 +119,33 @@ impl Motion for Tabulated {
         self.interpolate(t, |k| self.values[k])
     }
     fn velocity(&self, t: f64) -> [f64; 3] {
+        if self.at_rest(t) {
+            return [0.0; 3];
+        }
         let x = |k: usize| self.values[k];
         self.interpolate(t, |k| self.derivative(k, &x))
     }
     fn acceleration(&self, t: f64) -> [f64; 3] {
+        if self.at_rest(t) {
+            return [0.0; 3];
+        }
         let x = |k: usize| self.values[k];
         let v = |k: usize| self.derivative(k, &x);
         self.interpolate(t, |k| self.derivative(k, &v))
+    }
+    fn velocity_jumps(&self) -> Vec<VelocityJump> {
+        // At rest before the first row and after the last: the table's end velocities jump.
+        let n = self.times.len();
+        let x = |k: usize| self.values[k];
+        let (first, last) = (self.derivative(0, &x), self.derivative(n - 1, &x));
+        [
+            (self.times[0], first),
+            (self.times[n - 1], last.map(|v| -v)),
+        ]
+        .into_iter()
+        .filter(|(_, jump)| jump.iter().any(|&v| v != 0.0))
+        .map(|(time, jump)| VelocityJump { time, jump })
+        .collect()
     }
 }
 

@@ -90,12 +90,23 @@ impl Scene {
             &*eos,
             motion.is_some() && self.tank.frame == MotionFrame::MovingWalls,
         );
-        let initial_velocity = match (&motion, self.tank.frame) {
-            (Some(m), MotionFrame::TankFrame) => -V::from_slice(&m.velocity(1e-12)),
-            _ => V::ZERO,
-        };
-        for v in &mut particles.velocity[..particles.fluid_count] {
-            *v = initial_velocity;
+        // The fluid starts at rest in the laboratory: in the tank frame its relative velocity
+        // is −X'(0⁺); with moving walls the whole tank (walls, obstacles, fluid) starts at X(0).
+        let nf = particles.fluid_count;
+        match (&motion, self.tank.frame) {
+            (Some(m), MotionFrame::TankFrame) => {
+                let initial_velocity = -V::from_slice(&m.velocity(0.0));
+                for v in &mut particles.velocity[..nf] {
+                    *v = initial_velocity;
+                }
+            }
+            (Some(m), MotionFrame::MovingWalls) => {
+                let start = V::from_slice(&m.displacement(0.0));
+                for x in &mut particles.position {
+                    *x += start;
+                }
+            }
+            (None, _) => {}
         }
         let grid = self.neighbour_grid::<V>(force.support_radius());
         let resolved = self.resolved();

@@ -171,6 +171,11 @@ pub struct Simulation<V: Vector> {
     shifts: Vec<V>,
     /// The adaptive time step of the initial state (the reference of the collapse watchdog).
     pub(crate) reference_dt: f64,
+    /// In the tank frame, the jumps of the tank velocity after t = 0 (time, X'(t⁺) − X'(t⁻)),
+    /// which the fluid's relative velocity takes with the opposite sign; empty otherwise.
+    velocity_jumps: Vec<(f64, V)>,
+    /// The first of `velocity_jumps` not yet applied.
+    next_velocity_jump: usize,
 }
 
 impl<V: Vector> Simulation<V> {
@@ -180,6 +185,16 @@ impl<V: Vector> Simulation<V> {
         integrator: Box<dyn Integrator>,
     ) -> Result<Self, RunError> {
         let boundary_moves = system.motion.is_some() && system.frame == MotionFrame::MovingWalls;
+        // The jump at t = 0 is the initial relative velocity −X'(0⁺), set by the scene.
+        let velocity_jumps = match (&system.motion, system.frame) {
+            (Some(m), MotionFrame::TankFrame) => m
+                .velocity_jumps()
+                .into_iter()
+                .filter(|j| j.time > 0.0)
+                .map(|j| (j.time, V::from_slice(&j.jump)))
+                .collect(),
+            _ => Vec::new(),
+        };
         let (mut cells, mut order) = (Vec::new(), Vec::new());
         system
             .sort(true, &mut cells, &mut order, &mut |_, _| {})
@@ -203,6 +218,8 @@ impl<V: Vector> Simulation<V> {
             filtered: Vec::new(),
             shifts: Vec::new(),
             reference_dt: 0.0,
+            velocity_jumps,
+            next_velocity_jump: 0,
         };
         sim.reference_dt = sim.adaptive_time_step().0;
         let nf = sim.system.particles.fluid_count;
@@ -245,6 +262,22 @@ impl<V: Vector> Simulation<V> {
         (p.cfl * best.0, best.1)
     }
 
+    /// Gives the fluid the relative velocity jump −ΔX' of every tank velocity jump reached
+    /// (tank frame): the walls' impulsive start or stop, felt as an impulse by the fluid.
+    fn apply_velocity_jumps(&mut self) {
+        while let Some(&(t, jump)) = self.velocity_jumps.get(self.next_velocity_jump) {
+            if t > self.time + 1e-12 * t.abs().max(1.0) {
+                break;
+            }
+            let nf = self.system.particles.fluid_count;
+            for v in &mut self.system.particles.velocity[..nf] {
+                *v -= jump;
+            }
+            self.system.derivatives_current = false;
+            self.next_velocity_jump += 1;
+        }
+    }
+
     /// Sorts every particle, boundary included, by cell and evaluates the derivatives again
     /// (after particles were removed: the boundary block moved). The integrator is not told
     /// of this reordering: its per-particle history has the old length, and it restarts the
@@ -263,6 +296,11 @@ impl<V: Vector> Simulation<V> {
 
     /// Advances one step, not beyond `limit` (an output time).
     pub fn advance(&mut self, limit: f64) -> Result<f64, RunError> {
+        // A step ends on the next velocity jump of the tank frame.
+        let limit = match self.velocity_jumps.get(self.next_velocity_jump) {
+            Some(&(t, _)) if t < limit => t,
+            _ => limit,
+        };
         let step_start = Instant::now();
         let integrator = &mut self.integrator;
         self.system
@@ -298,6 +336,7 @@ impl<V: Vector> Simulation<V> {
         self.integrator.step(&mut self.system, self.time, dt)?;
         self.time += dt;
         self.step += 1;
+        self.apply_velocity_jumps();
         if let Some(ParticleShifting::Fickian {
             coefficient,
             max_fraction,

@@ -123,7 +123,6 @@ impl<V: Vector> SphSystem<V> {
         }
     }
 
-    /// Moves the wall particles of the tank (body 0) to X(t) in the moving-wall frame.
     /// The interaction pass's read-only input for the current particle state, with the wall
     /// model's flags and the given body acceleration (see [`Self::body_acceleration`]).
     pub fn pass_input(&self, body_acceleration: V) -> PassInput<'_, V> {
@@ -146,6 +145,8 @@ impl<V: Vector> SphSystem<V> {
         }
     }
 
+    /// Moves the wall particles of the tank and its obstacles to X(t) in the moving-wall
+    /// frame.
     fn apply_motion(&mut self, t: f64) {
         let (Some(motion), MotionFrame::MovingWalls) = (&self.motion, self.frame) else {
             return;
@@ -154,11 +155,10 @@ impl<V: Vector> SphSystem<V> {
         let velocity = V::from_slice(&motion.velocity(t));
         let nf = self.particles.fluid_count;
         let p = &mut self.particles;
+        // The obstacles are fixed to the tank and move with it.
         for k in 0..p.boundary_count() {
-            if p.body[nf + k] == 0 {
-                p.position[nf + k] = p.anchor[k] + displacement;
-                p.velocity[nf + k] = velocity;
-            }
+            p.position[nf + k] = p.anchor[k] + displacement;
+            p.velocity[nf + k] = velocity;
         }
     }
 

@@ -10,6 +10,9 @@
 //! - Differences between two runs' series: the RMS of `a − b` at b's sample times, `a`
 //!   interpolated linearly ([`rms_difference`]); first contact times of 0/1 columns.
 //!
+//! - Free oscillation of a level ([`free_oscillation`]): period and decay rate of the first
+//!   sloshing mode after the tank has stopped.
+//!
 //! [`case_errors`] gives the errors `summary.json` records for a run of a reference case.
 
 pub use ressac_core::gauges::GaugeTable;
@@ -188,6 +191,106 @@ pub fn interpolate(series: &[(f64, f64)], t: f64) -> Option<f64> {
     Some(v0 + (t - t0) / (t1 - t0) * (v1 - v0))
 }
 
+/// Linear sloshing theory: the period of mode n of a tank of length `length` with water
+/// depth `depth`, ω² = g k tanh(k depth), k = n π / length (e.g. Faltinsen & Timokha 2009,
+/// Sloshing, ch. 4).
+pub fn sloshing_period(length: f64, depth: f64, gravity: f64, mode: u32) -> f64 {
+    let k = mode as f64 * std::f64::consts::PI / length;
+    2.0 * std::f64::consts::PI / (gravity * k * (k * depth).tanh()).sqrt()
+}
+
+/// Period and decay of a free oscillation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FreeOscillation {
+    /// Period, s: twice the least-squares slope of the zero-crossing times against their
+    /// count.
+    pub period: f64,
+    /// Decay rate λ of a ∝ e^(−λ t), s⁻¹: least-squares slope of ln(half the height between
+    /// neighbouring extrema) against time.
+    pub decay_rate: f64,
+    /// Half cycles measured.
+    pub half_cycles: usize,
+}
+
+/// The free oscillation of `series` after `start`: the series less its mean over that
+/// window, smoothed by a centred running mean of width `filter_width` (a higher mode whose
+/// period is `filter_width` is removed, the first mode only scaled), then its zero crossings
+/// and the extremum between each two. None with fewer than 4 crossings.
+pub fn free_oscillation(
+    series: &[(f64, f64)],
+    start: f64,
+    filter_width: f64,
+) -> Option<FreeOscillation> {
+    let window: Vec<(f64, f64)> = series
+        .iter()
+        .copied()
+        .filter(|(t, _)| *t >= start)
+        .collect();
+    let (first, last) = (window.first()?.0, window.last()?.0);
+    let half = 0.5 * filter_width;
+    let smoothed: Vec<(f64, f64)> = window
+        .iter()
+        .filter(|(t, _)| *t - half >= first && *t + half <= last)
+        .map(|&(t, _)| {
+            let (lo, hi) = (
+                window.partition_point(|(s, _)| *s < t - half),
+                window.partition_point(|(s, _)| *s <= t + half),
+            );
+            let values = &window[lo..hi];
+            (
+                t,
+                values.iter().map(|(_, v)| v).sum::<f64>() / values.len() as f64,
+            )
+        })
+        .collect();
+    let mean = smoothed.iter().map(|(_, v)| v).sum::<f64>() / smoothed.len().max(1) as f64;
+    let mut crossings = Vec::new();
+    let mut extrema = Vec::new();
+    let mut largest: Option<(f64, f64)> = None;
+    for pair in smoothed.windows(2) {
+        let ((t0, v0), (t1, v1)) = ((pair[0].0, pair[0].1 - mean), (pair[1].0, pair[1].1 - mean));
+        if largest.is_none_or(|(_, a)| v0.abs() > a) {
+            largest = Some((t0, v0.abs()));
+        }
+        if v0 != 0.0 && v0.signum() != v1.signum() {
+            crossings.push(t0 + v0 / (v0 - v1) * (t1 - t0));
+            // An extremum counts once it lies between two crossings.
+            if crossings.len() >= 2 {
+                extrema.extend(largest);
+            }
+            largest = None;
+        }
+    }
+    if crossings.len() < 4 || extrema.len() < 3 {
+        return None;
+    }
+    let slope = |points: &[(f64, f64)]| {
+        let n = points.len() as f64;
+        let (mx, my) = (
+            points.iter().map(|p| p.0).sum::<f64>() / n,
+            points.iter().map(|p| p.1).sum::<f64>() / n,
+        );
+        let sxy: f64 = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+        let sxx: f64 = points.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
+        sxy / sxx
+    };
+    let counted: Vec<(f64, f64)> = crossings
+        .iter()
+        .enumerate()
+        .map(|(k, &t)| (k as f64, t))
+        .collect();
+    // Half the peak-to-peak height of neighbouring extrema: a bias of the mean cancels.
+    let logs: Vec<(f64, f64)> = extrema
+        .windows(2)
+        .map(|e| (0.5 * (e[0].0 + e[1].0), (0.5 * (e[0].1 + e[1].1)).ln()))
+        .collect();
+    Some(FreeOscillation {
+        period: 2.0 * slope(&counted),
+        decay_rate: -slope(&logs),
+        half_cycles: crossings.len() - 1,
+    })
+}
+
 /// First time a 0/1 column is 1.
 pub fn first_contact(series: &[(f64, f64)]) -> Option<f64> {
     series.iter().find(|(_, v)| *v >= 0.5).map(|(t, _)| *t)
@@ -196,6 +299,33 @@ pub fn first_contact(series: &[(f64, f64)]) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_damped_two_mode_signal_gives_the_first_mode_period_and_decay() {
+        let (t1, t3) = (
+            sloshing_period(0.4, 0.12, 9.81, 1),
+            sloshing_period(0.4, 0.12, 9.81, 3),
+        );
+        assert!((t1 - 0.8342).abs() < 1e-3, "T1 = {t1}");
+        let series: Vec<(f64, f64)> = (0..=450)
+            .map(|k| {
+                let t = k as f64 * 0.01;
+                let w = 2.0 * std::f64::consts::PI;
+                let y = 0.12
+                    + 0.008 * (-0.1 * t).exp() * (w * t / t1 + 0.4).cos()
+                    + 0.002 * (-0.7 * t).exp() * (w * t / t3).cos();
+                (t, y)
+            })
+            .collect();
+        let f = free_oscillation(&series, 1.0, t3).expect("enough crossings");
+        assert!(
+            (f.period / t1 - 1.0).abs() < 2e-3,
+            "period {} against {t1}",
+            f.period
+        );
+        assert!((f.decay_rate - 0.1).abs() < 0.01, "decay {}", f.decay_rate);
+        assert!(f.half_cycles >= 6);
+    }
 
     #[test]
     fn data_files_parse_with_their_stations() {

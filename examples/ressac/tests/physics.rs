@@ -5,6 +5,7 @@
 mod common;
 
 use common::*;
+use ressac_core::gauges::GaugeTable;
 use ressac_core::run::run_scene;
 use ressac_core::summary::Summary;
 use ressac_core::Scene;
@@ -138,7 +139,13 @@ fn dam_break_front_at_a_over_20_meets_the_error_bound() {
     )
     .unwrap();
     let dir = temp_dir("dambreak20");
-    run(&scene, &dir);
+    let summary = run(&scene, &dir);
+    assert!(
+        summary.warnings.iter().all(|w| !w.contains("sound speed")),
+        "the default sound speed warns: {:?} (sustained variation {})",
+        summary.warnings,
+        summary.diagnostics.sustained_density_variation
+    );
     let front = gauges(&dir).series("x_front");
     let error = metrics::front_error(&front, 0.146, 9.81, 0.584).expect("front data");
     assert_eq!(
@@ -153,6 +160,122 @@ fn dam_break_front_at_a_over_20_meets_the_error_bound() {
     );
     // The simulated front leads the experiment (the gate-opening delay of Martin & Moyce).
     assert!(error.shift < 0.0);
+}
+
+#[test]
+fn a_sound_speed_too_low_for_the_flow_is_reported() {
+    // c0 = 3 √(gH): Tait gives a floor compression (1 + 7 g H / c0²)^(1/7) − 1 ≈ 8.6 % under
+    // the initial column, and several % while it spreads.
+    let scene = load_scene(
+        &scenes().join("dam_break.toml"),
+        &[
+            "resolution.spacing=0.0146".into(),
+            "run.end_time=0.2".into(),
+            "output.vtk_interval=0".into(),
+            "physics.sound_speed_factor=3.0".into(),
+        ],
+    )
+    .unwrap();
+    let dir = temp_dir("dambreak-slow-sound");
+    let summary = run(&scene, &dir);
+    let sustained = summary.diagnostics.sustained_density_variation;
+    assert!(sustained > 0.03, "sustained density variation {sustained}");
+    assert!(
+        summary
+            .warnings
+            .iter()
+            .any(|w| w.contains("sound speed") && w.contains("sound_speed_factor")),
+        "no sound-speed warning: {:?}",
+        summary.warnings
+    );
+}
+
+/// The sloshing tank at a coarse spacing with Ressac's set, moved by one sinusoid that starts
+/// at t = 0.1 s away from its rest position and stops impulsively at 0.6 s, in `frame`.
+fn started_and_stopped_tank(frame: &str) -> GaugeTable {
+    let mut overrides = vec!["resolution.spacing=0.01".to_string()];
+    overrides.extend(ressac_examples::recommended_set().unwrap());
+    overrides.extend([
+        format!("tank.frame=\"{frame}\""),
+        "tank.motion={ type = \"SumOfSines\", axis = 0, start = 0.1, end = 0.6, offset = 0.01, \
+         terms = [{ amplitude = 0.01, frequency = 1.2, phase = 0.3 }] }"
+            .to_string(),
+        "run.end_time=1.2".into(),
+        "output.vtk_interval=0".into(),
+    ]);
+    let scene = load_scene(&scenes().join("sloshing.toml"), &overrides).unwrap();
+    let dir = temp_dir(&format!("start-stop-{frame}"));
+    run(&scene, &dir);
+    gauges(&dir)
+}
+
+#[test]
+fn both_tank_frames_agree_through_an_impulsive_start_and_stop() {
+    // X'(0.1⁺) = 0.072 m/s and X'(0.6⁻) = −0.045 m/s: the tank frame must give the fluid both
+    // jumps, and the moving walls must start where X(0) = 0.01 + 0.01 sin 0.3 puts them.
+    let (walls, tank) = (
+        started_and_stopped_tank("moving_walls"),
+        started_and_stopped_tank("tank_frame"),
+    );
+    for gauge in ["y_left", "y_right"] {
+        let (a, b) = (walls.series(gauge), tank.series(gauge));
+        assert_eq!(a.len(), b.len());
+        let amplitude = a.iter().map(|(_, y)| (y - 0.12).abs()).fold(0.0, f64::max);
+        let rms = (a
+            .iter()
+            .zip(&b)
+            .map(|((_, x), (_, y))| (x - y).powi(2))
+            .sum::<f64>()
+            / a.len() as f64)
+            .sqrt();
+        assert!(
+            amplitude > 0.005,
+            "{gauge}: the tank hardly moved the water ({amplitude} m)"
+        );
+        assert!(
+            rms < 0.01 * amplitude,
+            "{gauge}: frames differ by {rms} m RMS against a sloshing amplitude of {amplitude} m"
+        );
+    }
+}
+
+/// The free-sloshing first mode of the VOF reference (80 × 40 cells, `vof_free_sloshing.toml`):
+/// period, s, as measured by `examples/free_sloshing.rs` (its decay rate, |λ| < 0.02 1/s, is
+/// too small to measure over 4.5 s).
+const VOF_FREE_SLOSHING_PERIOD: f64 = 0.8387;
+
+#[test]
+fn free_sloshing_first_mode_has_the_linear_theory_period_at_81_across() {
+    let mut overrides = ressac_examples::recommended_set().unwrap();
+    overrides.push("run.end_time=3.6".into());
+    let scene = load_scene(&scenes().join("free_sloshing.toml"), &overrides).unwrap();
+    let dir = temp_dir("free-sloshing-81");
+    run(&scene, &dir);
+    let (t1, t3) = (
+        metrics::sloshing_period(0.4, 0.12, 9.81, 1),
+        metrics::sloshing_period(0.4, 0.12, 9.81, 3),
+    );
+    let f = metrics::free_oscillation(&gauges(&dir).series("y_left"), 1.0, t3)
+        .expect("the water sloshes");
+    eprintln!(
+        "free sloshing, 81 across: T1 = {:.4} s ({:+.2} % of theory), decay {:.3} 1/s",
+        f.period,
+        100.0 * (f.period / t1 - 1.0),
+        f.decay_rate
+    );
+    assert!(
+        (f.period / t1 - 1.0).abs() < 0.01,
+        "period {} s against {t1} s",
+        f.period
+    );
+    assert!((f.period / VOF_FREE_SLOSHING_PERIOD - 1.0).abs() < 0.015);
+    // The artificial viscosity's bulk damping 2 ν k², ν = α h c0 / 8 (Monaghan 1992): about
+    // 0.13 1/s here; the walls add a little.
+    assert!(
+        f.decay_rate > 0.0 && f.decay_rate < 0.2,
+        "decay rate {} 1/s",
+        f.decay_rate
+    );
 }
 
 #[test]
