@@ -2,6 +2,7 @@
 //! `.vtp` particle files that ParaView opens (File → Open → `particles.pvd`).
 
 use crate::error::Error;
+use crate::gauges::SurfacePoint;
 use crate::particles::Particles;
 use crate::summary::Summary;
 use crate::vector::Vector;
@@ -63,9 +64,23 @@ impl RunFolder {
             .map_err(|e| Error::io(&self.dir.join("gauges.csv"), e))
     }
 
-    /// Writes `surface_<t>.csv` (t with two decimals) with the given points.
-    pub fn surface<V: Vector>(&self, t: f64, points: &[V]) -> Result<(), Error> {
-        self.points("surface", t, points)
+    /// Writes `surface_<t>.csv` (t with two decimals): every coordinate of each free-surface
+    /// point (`x,y` in 2D, `x,y,z` in 3D, the last one vertical) and `detached` (1 for a
+    /// drop or splash that touches no wall).
+    pub fn surface<V: Vector>(&self, t: f64, points: &[SurfacePoint<V>]) -> Result<(), Error> {
+        let path = self.dir.join(format!("surface_{t:.2}.csv"));
+        let mut text = String::from(if V::DIM == 2 {
+            "x,y,detached\n"
+        } else {
+            "x,y,z,detached\n"
+        });
+        for point in points {
+            for a in 0..V::DIM {
+                text.push_str(&format!("{:.6e},", point.position.component(a)));
+            }
+            text.push_str(if point.detached { "1\n" } else { "0\n" });
+        }
+        std::fs::write(&path, text).map_err(|e| Error::io(&path, e))
     }
 
     /// Writes `<stem>_<t>.csv` (t with two decimals): the points' `x,y` (y the vertical).

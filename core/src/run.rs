@@ -7,7 +7,7 @@
 //! adds what it computes from `gauges.csv` (its `errors`) and the file is written once.
 
 use crate::error::{Error, RunError};
-use crate::gauges::{free_surface_points, Gauge, GaugeView};
+use crate::gauges::{free_surface, Gauge, GaugeView};
 use crate::output::{write_vtp, RunFolder};
 use crate::parallel::with_busy_workers;
 use crate::scene::Scene;
@@ -428,10 +428,12 @@ impl<V: Vector> DueOutputs<'_, V> {
             }
         }
         while let Some(t) = self.schedule.surface_due(sim.time) {
-            self.folder.surface(t, &free_surface_points(&view, 0.75))?;
+            self.folder.surface(t, &free_surface(&view))?;
             if self.scene.output.fluid_snapshots {
-                let fluid = &sim.system.particles.position[..sim.system.particles.fluid_count];
-                self.folder.points("fluid", t, fluid)?;
+                let fluid: Vec<V> = (0..sim.system.particles.fluid_count)
+                    .map(|i| view.tank_position(i))
+                    .collect();
+                self.folder.points("fluid", t, &fluid)?;
             }
             self.schedule.surfaces_written += 1;
         }

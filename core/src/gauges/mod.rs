@@ -12,7 +12,7 @@ mod totals;
 
 pub use levels::{ReturnFront, RoofContact, SurfaceHeight, SurgeFront, WaterLevel};
 pub use probes::PressureProbe;
-pub use surface::free_surface_points;
+pub use surface::{free_surface, SurfacePoint};
 pub use table::GaugeTable;
 pub use totals::{KineticEnergy, MaxSpeed, TotalMass};
 

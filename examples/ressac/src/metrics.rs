@@ -291,6 +291,87 @@ pub fn free_oscillation(
     })
 }
 
+/// How far apart two sampled curves are (each given by points along it, as the
+/// `surface_<t>.csv` of SPH and VOF runs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CurveDistance {
+    /// Mean of the two one-sided mean distances (each point of one curve to the other curve).
+    pub mean: f64,
+    /// Largest distance of a point of either curve to the other (the Hausdorff distance).
+    pub max: f64,
+}
+
+/// The distance between the curves sampled by `a` and `b` (none if either is empty). The
+/// distance of a point to a sampled curve is its distance to the nearest segment between the
+/// nearest sample and one of that sample's close neighbours (closer than four times the
+/// curve's median sample gap), so that it does not depend on how densely the curve is
+/// sampled.
+pub fn curve_distance(a: &[(f64, f64)], b: &[(f64, f64)]) -> Option<CurveDistance> {
+    if a.is_empty() || b.is_empty() {
+        return None;
+    }
+    let (ab, ba) = (one_sided_distances(a, b), one_sided_distances(b, a));
+    let mean = |d: &[f64]| d.iter().sum::<f64>() / d.len() as f64;
+    Some(CurveDistance {
+        mean: 0.5 * (mean(&ab) + mean(&ba)),
+        max: ab.iter().chain(&ba).copied().fold(0.0, f64::max),
+    })
+}
+
+fn one_sided_distances(from: &[(f64, f64)], to: &[(f64, f64)]) -> Vec<f64> {
+    let dist2 = |p: (f64, f64), q: (f64, f64)| (p.0 - q.0).powi(2) + (p.1 - q.1).powi(2);
+    let nearest = |p: (f64, f64), skip: Option<usize>| {
+        to.iter()
+            .enumerate()
+            .filter(|(k, _)| Some(*k) != skip)
+            .map(|(k, &q)| (k, dist2(p, q)))
+            .min_by(|x, y| x.1.total_cmp(&y.1))
+    };
+    let mut gaps: Vec<f64> = (0..to.len())
+        .filter_map(|k| nearest(to[k], Some(k)).map(|(_, d)| d.sqrt()))
+        .collect();
+    gaps.sort_by(f64::total_cmp);
+    let largest_gap = 4.0 * gaps.get(gaps.len() / 2).copied().unwrap_or(0.0);
+    let segment = |p: (f64, f64), q: (f64, f64), r: (f64, f64)| {
+        let (dx, dy) = (r.0 - q.0, r.1 - q.1);
+        let length2 = dx * dx + dy * dy;
+        let s = if length2 > 0.0 {
+            (((p.0 - q.0) * dx + (p.1 - q.1) * dy) / length2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        dist2(p, (q.0 + s * dx, q.1 + s * dy)).sqrt()
+    };
+    from.iter()
+        .map(|&p| {
+            let (k, d2) = nearest(p, None).expect("a non-empty curve");
+            let q = to[k];
+            to.iter()
+                .filter(|&&r| dist2(q, r) > 0.0 && dist2(q, r).sqrt() <= largest_gap)
+                .map(|&r| segment(p, q, r))
+                .fold(d2.sqrt(), f64::min)
+        })
+        .collect()
+}
+
+/// The `x,y` columns (the first two) of a points file such as `surface_<t>.csv` (none if it
+/// cannot be read).
+pub fn read_points(path: &Path) -> Option<Vec<(f64, f64)>> {
+    let text = std::fs::read_to_string(path).ok()?;
+    Some(
+        text.lines()
+            .skip(1)
+            .filter_map(|l| {
+                let mut f = l.split(',');
+                Some((
+                    f.next()?.trim().parse().ok()?,
+                    f.next()?.trim().parse().ok()?,
+                ))
+            })
+            .collect(),
+    )
+}
+
 /// First time a 0/1 column is 1.
 pub fn first_contact(series: &[(f64, f64)]) -> Option<f64> {
     series.iter().find(|(_, v)| *v >= 0.5).map(|(t, _)| *t)
@@ -325,6 +406,25 @@ mod tests {
         );
         assert!((f.decay_rate - 0.1).abs() < 0.01, "decay {}", f.decay_rate);
         assert!(f.half_cycles >= 6);
+    }
+
+    #[test]
+    fn a_curve_is_at_distance_zero_from_itself_and_at_the_shift_from_a_shifted_copy() {
+        let wave: Vec<(f64, f64)> = (0..200)
+            .map(|k| {
+                let x = k as f64 * 0.002;
+                (x, 0.12 + 0.02 * (15.0 * x).sin())
+            })
+            .collect();
+        let same = curve_distance(&wave, &wave).unwrap();
+        assert_eq!((same.mean, same.max), (0.0, 0.0));
+        // A flat line against the same line 3 mm higher, sampled at other points of [0, 0.396].
+        let line: Vec<(f64, f64)> = (0..100).map(|k| (k as f64 * 0.004, 0.12)).collect();
+        let higher: Vec<(f64, f64)> = (0..133).map(|k| (k as f64 * 0.003, 0.123)).collect();
+        let d = curve_distance(&line, &higher).unwrap();
+        assert!((d.mean - 0.003).abs() < 1e-9, "mean {}", d.mean);
+        assert!((d.max - 0.003).abs() < 1e-9, "max {}", d.max);
+        assert!(curve_distance(&line, &[]).is_none());
     }
 
     #[test]

@@ -151,10 +151,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_recommended_set_is_the_six_overrides_in_the_order_of_its_file() {
+    fn the_recommended_set_is_the_seven_overrides_in_the_order_of_its_file() {
         assert_eq!(
             recommended_set().unwrap(),
             [
+                "resolution.smoothing_ratio=1.6",
                 "kernel.type=\"WendlandC2\"",
                 "integrator.type=\"Symplectic\"",
                 "viscosity.alpha=0.1",

@@ -7,11 +7,17 @@
 //!   `first_roof_contact`, s;
 //! - `h_left_rms_vs_vof`, `h_right_rms_vs_vof` (obstacle): the wall heights against the
 //!   finest VOF run, over the column height; `wet_region_difference_0.20` and `_0.35`: the
-//!   area wet in only one of the run and the finest VOF run, over the water area.
+//!   area wet in only one of the run and the finest VOF run, over the water area;
+//! - `profile_mean_<t>`, `profile_max_<t>` (every case): the mean and largest distance between
+//!   the run's free surface and the finest VOF run's at each profile time
+//!   ([`crate::metrics::curve_distance`]), over the case's length scale, and
+//!   `profile_distance`, the mean of the mean distances over the profile times.
 
 use super::wet_region::WetMask;
 use super::{RunResult, COLUMN_WIDTH};
-use crate::metrics::{first_contact, front_error, rms_difference, GaugeTable};
+use crate::metrics::{
+    curve_distance, first_contact, front_error, read_points, rms_difference, GaugeTable,
+};
 use std::collections::{BTreeMap, HashMap};
 use std::path::PathBuf;
 
@@ -19,6 +25,24 @@ use std::path::PathBuf;
 const SLOSHING_DEPTH: f64 = 0.12;
 /// The times of the obstacle case's wet-region comparison, s.
 pub const WET_REGION_TIMES: [f64; 2] = [0.20, 0.35];
+
+/// The free-surface profile times of a case, s (the scenes' `output.surface_times`).
+pub fn profile_times(case: &str) -> &'static [f64] {
+    match case {
+        "sloshing" => &[0.45, 0.60, 0.75, 0.96, 1.23, 1.65, 1.83, 2.00, 2.31],
+        "obstacle" => &[0.20, 0.35],
+        _ => &[0.2, 0.4, 0.6, 0.8],
+    }
+}
+
+/// The length that scales a case's profile distances, m: the water depth of the sloshing
+/// tank, the column width a of the dam breaks.
+pub fn profile_scale(case: &str) -> f64 {
+    match case {
+        "sloshing" => SLOSHING_DEPTH,
+        _ => COLUMN_WIDTH,
+    }
+}
 
 /// The finest completed VOF run of a case: the reference of the SPH runs.
 struct VofReference {
@@ -53,6 +77,9 @@ pub fn compute(results: &mut [RunResult]) {
                 obstacle_errors(r, &table, reference, &mut errors);
             }
             _ => front_errors(&table, 4.0 * COLUMN_WIDTH, &mut errors),
+        }
+        if let Some(reference) = reference {
+            profile_errors(r, reference, &mut errors);
         }
         r.errors = errors;
     }
@@ -121,6 +148,32 @@ fn obstacle_errors(
                 wet.symmetric_difference(&vof) / water_area,
             );
         }
+    }
+}
+
+/// The distance of the run's free surface to the reference's at each profile time both have.
+fn profile_errors(run: &RunResult, reference: &VofReference, errors: &mut BTreeMap<String, f64>) {
+    let scale = profile_scale(run.spec.case);
+    let mut means = Vec::new();
+    for &t in profile_times(run.spec.case) {
+        let file = format!("surface_{t:.2}.csv");
+        let (Some(surface), Some(vof)) = (
+            read_points(&run.dir.join(&file)),
+            read_points(&reference.dir.join(&file)),
+        ) else {
+            continue;
+        };
+        if let Some(d) = curve_distance(&surface, &vof) {
+            errors.insert(format!("profile_mean_{t:.2}"), d.mean / scale);
+            errors.insert(format!("profile_max_{t:.2}"), d.max / scale);
+            means.push(d.mean / scale);
+        }
+    }
+    if !means.is_empty() {
+        errors.insert(
+            "profile_distance".into(),
+            means.iter().sum::<f64>() / means.len() as f64,
+        );
     }
 }
 

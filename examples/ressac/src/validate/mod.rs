@@ -101,14 +101,16 @@ struct MatrixSizes {
 impl MatrixSizes {
     fn of(mode: Mode) -> Self {
         match mode {
+            // Sized so that the whole quick validation, run after run, stays under 10 minutes
+            // on two cores (docs/validation.md has its wall time).
             Mode::Quick => Self {
-                column: vec![10, 20, 40],
+                column: vec![10, 20, 30],
                 column_end: 0.6,
                 obstacle_end: 0.5,
-                tank: vec![20, 40, 81],
+                tank: vec![20, 40, 61],
                 tank_end: 2.0,
-                grids: vec![16, 32, 64],
-                tank_grids: vec![(32, 16), (64, 32), (128, 64)],
+                grids: vec![12, 24, 48],
+                tank_grids: vec![(16, 8), (32, 16), (64, 32)],
             },
             // The paper's resolutions (81 and 163 particles across the sloshing tank) and
             // finer for the dam breaks (a/80, 19 600 particles). The next doubling (326
@@ -362,11 +364,11 @@ mod tests {
         assert_eq!(runs.len(), 27);
         let folders: Vec<String> = runs.iter().map(|r| r.folder()).collect();
         assert_eq!(folders[0], "dam_break_sph_paper_a_10");
-        assert_eq!(folders[5], "dam_break_sph_ressac_a_40");
-        assert_eq!(folders[6], "dam_break_vof_cicsam_16x16");
+        assert_eq!(folders[5], "dam_break_sph_ressac_a_30");
+        assert_eq!(folders[6], "dam_break_vof_cicsam_12x12");
         assert_eq!(folders[9], "obstacle_sph_paper_a_10");
         assert_eq!(folders[18], "sloshing_sph_paper_20x6");
-        assert_eq!(folders[26], "sloshing_vof_cicsam_128x64");
+        assert_eq!(folders[26], "sloshing_vof_cicsam_64x32");
         assert_eq!(
             runs[0].overrides,
             [
@@ -381,7 +383,7 @@ mod tests {
         );
         assert_eq!(
             runs[26].overrides,
-            ["nx=128", "ny=64", "end_time=2", "vtk_interval=0"]
+            ["nx=64", "ny=32", "end_time=2", "vtk_interval=0"]
         );
     }
 }

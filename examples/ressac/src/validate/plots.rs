@@ -3,7 +3,7 @@
 //! with its Pareto front, free-surface profiles and, for the obstacle case, the VOF runs'
 //! trapped air pocket; then the drawing primitives ([`plot`] of [`Series`]).
 
-use super::errors::main_error;
+use super::errors::{main_error, profile_times};
 use super::{method_sets, RunResult, COLUMN_WIDTH};
 use crate::metrics::{self, GaugeTable};
 use crate::CliError;
@@ -32,13 +32,9 @@ pub fn case_plots(
     if case == "obstacle" {
         air_pocket_plots(md, out, runs)?;
     }
-    error_against_time_plot(md, out, case, runs)?;
-    let times: &[f64] = match case {
-        "sloshing" => &[0.45, 0.60, 0.75, 0.96, 1.23, 1.65, 1.83, 2.00, 2.31],
-        "obstacle" => &[0.20, 0.35],
-        _ => &[0.2, 0.4, 0.6, 0.8],
-    };
-    for &t in times {
+    error_against_time_plot(md, out, case, runs, &MAIN_ERROR)?;
+    error_against_time_plot(md, out, case, runs, &PROFILE_ERROR)?;
+    for &t in profile_times(case) {
         profile_plot(md, out, case, t, runs)?;
     }
     Ok(())
@@ -106,12 +102,42 @@ fn time_series_plot(
     Ok(())
 }
 
-/// The main error of each run against its wall time (log-log), and the Pareto front.
+/// An error of the runs for the error-against-time plots: its file suffix, its axis label
+/// per case and how to read it from a run.
+struct ErrorKind {
+    suffix: &'static str,
+    label: fn(&str) -> &'static str,
+    of: fn(&RunResult) -> Option<f64>,
+}
+
+/// The case's main error (see [`main_error`]).
+const MAIN_ERROR: ErrorKind = ErrorKind {
+    suffix: "error_vs_time",
+    label: |case| match case {
+        "sloshing" => "wall-height RMS vs finest VOF / depth",
+        "obstacle" => "wet-region difference vs finest VOF / water area",
+        _ => "shifted front RMS error (T units)",
+    },
+    of: main_error,
+};
+
+/// The mean free-surface distance to the finest VOF run over the profile times.
+const PROFILE_ERROR: ErrorKind = ErrorKind {
+    suffix: "profile_error_vs_time",
+    label: |case| match case {
+        "sloshing" => "mean surface distance vs finest VOF / depth",
+        _ => "mean surface distance vs finest VOF / a",
+    },
+    of: |r| r.errors.get("profile_distance").copied(),
+};
+
+/// An error of each run against its wall time (log-log), and the Pareto front.
 fn error_against_time_plot(
     md: &mut String,
     out: &Path,
     case: &str,
     runs: &[&RunResult],
+    kind: &ErrorKind,
 ) -> Result<(), CliError> {
     let mut points = Vec::new();
     let mut series = Vec::new();
@@ -121,7 +147,7 @@ fn error_against_time_plot(
             .filter(|r| r.spec.method == method && r.spec.set == set)
             .filter_map(|r| {
                 // The reference run itself (error 0 by definition) is not a point.
-                let e = main_error(r).filter(|e| *e > 0.0)?;
+                let e = (kind.of)(r).filter(|e| *e > 0.0)?;
                 let t = r.summary_number("wall_time_s")?;
                 points.push((r.label(), t, e));
                 Some((t, e))
@@ -133,19 +159,23 @@ fn error_against_time_plot(
             style: Style::Points,
         });
     }
-    let file = format!("{case}_error_vs_time.svg");
-    let title = format!("{case}: error against wall time");
+    if points.is_empty() {
+        return Ok(());
+    }
+    let file = format!("{case}_{}.svg", kind.suffix);
+    let label = (kind.label)(case);
+    let title = format!("{case}: {label} against wall time");
     plot(
         &out.join(&file),
         &title,
         "wall time (s)",
-        "error",
+        label,
         &series,
         true,
         true,
     )
     .map_err(plot_error)?;
-    let _ = writeln!(md, "![{case} error against wall time]({file})\n");
+    let _ = writeln!(md, "![{case}: {label} against wall time]({file})\n");
     let _ = writeln!(
         md,
         "Pareto front (no other run is both faster and more accurate): {}\n",
@@ -177,21 +207,9 @@ fn profile_plot(
 ) -> Result<(), CliError> {
     let mut series = Vec::new();
     for r in runs.iter().filter(|r| r.spec.level == 2) {
-        let path = r.dir.join(format!("surface_{t:.2}.csv"));
-        let Ok(text) = std::fs::read_to_string(&path) else {
+        let Some(points) = metrics::read_points(&r.dir.join(format!("surface_{t:.2}.csv"))) else {
             continue;
         };
-        let points: Vec<(f64, f64)> = text
-            .lines()
-            .skip(1)
-            .filter_map(|l| {
-                let mut f = l.split(',');
-                Some((
-                    f.next()?.trim().parse().ok()?,
-                    f.next()?.trim().parse().ok()?,
-                ))
-            })
-            .collect();
         series.push(Series {
             label: r.label(),
             points,
@@ -206,9 +224,7 @@ fn profile_plot(
         return Ok(());
     }
     let file = format!("{case}_profile_{t:.2}.svg");
-    let title = format!(
-        "{case}: free surface at t = {t:.2} s (SPH surface particles, VOF c = 0.5 contour)"
-    );
+    let title = format!("{case}: free surface at t = {t:.2} s (SPH colour C = 0.5, VOF c = 0.5)");
     plot(
         &out.join(&file),
         &title,

@@ -2,7 +2,7 @@
 //! runs, observed orders of convergence, the VOF reference's own convergence and the plots),
 //! the stability section and the plugin sets of every run.
 
-use super::errors::main_error;
+use super::errors::{main_error, profile_times};
 use super::{method_sets, plots, sph_sets, Mode, RunResult, ValidateOptions};
 use crate::metrics::rms_difference;
 use crate::CliError;
@@ -11,11 +11,12 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// The definitions of the errors, as the report states them.
-const ERROR_DEFINITIONS: [&str; 5] = [
+const ERROR_DEFINITIONS: [&str; 6] = [
     "**Dam-break front** (cases 2 and 3): for each Martin & Moyce (1952) Table 2 station `Z_i = x_front/a` inside the tank, the simulated arrival time is the first time `x_front` reaches `Z_i a` (linear interpolation between gauge rows), in units of `T = t sqrt(2g/a)`. *Raw*: RMS of `T_sim − T_exp`. *Shifted*: RMS after removing the best constant shift (the mean difference, also given), which absorbs the gate-opening delay of the experiment. Martin & Moyce's front lags simulations (the gate takes time to open), so a negative shift is expected.",
     "**Sloshing** (case 1): RMS of the `y_left`, `y_right` differences against the finest VOF run over 0 ≤ t ≤ min(3.5 s, end), divided by the water depth 0.12 m; first roof contact time.",
     "**Obstacle** (case 3): the front error over the stations before the obstacle (Z < 2), and the RMS of `h_left`, `h_right` against the finest VOF run divided by the column height 2a.",
     "**Mass error**: relative change of the total water mass. **Observed order**: `log2(e_k / e_(k+1))` between successive resolutions (each doubles the last).",
+    "**Free-surface distance** (every case): at each profile time, the distance between the run's free surface and the finest VOF run's c = 0.5 contour (`surface_<t>.csv` of both), over the case's length (the water depth 0.12 m for sloshing, a for the dam breaks). SPH's surface is the level set C = 0.5 of the colour function Σ_j V_j W(|x − x_j|), with the wall particles counted as water and crossings made mostly by wall particles dropped, sampled on a lattice of spacing Δx/2; VOF's is the c = 0.5 contour by marching squares on the cell centres. The distance of a point to a curve is to the nearest segment between two close samples; *mean* is the mean of the two one-sided mean distances, *max* the largest point distance either way (Hausdorff). The table's *surface distance vs VOF* is the mean over the profile times.",
     "**Wet region** (case 3): at t = 0.20 and 0.35 s, the area of the symmetric difference between a run's wet region and the finest VOF run's, divided by the water area 2a². Both regions are rasterised on a 1 mm grid over the tank: SPH is wet where the colour function Σ_j Δx² W(|x − x_j|) of the fluid particles (`fluid_<t>.csv`; Wendland C2, h = 1.3 Δx) is at least 1/2, a VOF cell is wet where its water fraction c ≥ 0.5 (`fraction_<t>.csv`). The mean over the two times is the case's main error (Pareto front, observed order).\n",
 ];
 
@@ -39,6 +40,7 @@ pub fn write(
         let runs: Vec<&RunResult> = results.iter().filter(|r| r.spec.case == case).collect();
         let _ = writeln!(md, "## {title}\n");
         case_table(&mut md, case, &runs);
+        profile_table(&mut md, case, &runs);
         convergence(&mut md, &runs);
         reference_convergence(&mut md, case, &runs);
         plots::case_plots(&mut md, out, case, &runs)?;
@@ -91,7 +93,7 @@ fn introduction(md: &mut String, options: &ValidateOptions, results: &[RunResult
         let _ = writeln!(md, "- {definition}");
     }
     if mode == Mode::Quick {
-        let _ = writeln!(md, "Quick mode shortens the runs: dam break to 0.6 s, obstacle to 0.5 s, sloshing to 2.0 s; resolutions a/10–a/40 and 20–81 particles across the sloshing tank.\n");
+        let _ = writeln!(md, "Quick mode shortens the runs: dam break to 0.6 s, obstacle to 0.5 s, sloshing to 2.0 s; resolutions a/10–a/30 and 20–61 particles across the sloshing tank, VOF 12²–48² and 16×8–64×32 cells.\n");
     }
 }
 
@@ -140,6 +142,7 @@ fn error_columns(case: &str) -> &'static [(&'static str, &'static str)] {
         "sloshing" => &[
             ("wall_height_rms_vs_vof", "y rms vs VOF / depth"),
             ("first_roof_contact", "first roof contact (s)"),
+            ("profile_distance", "surface distance vs VOF"),
         ],
         "obstacle" => &[
             ("front_rms_raw", "front raw"),
@@ -148,11 +151,13 @@ fn error_columns(case: &str) -> &'static [(&'static str, &'static str)] {
             ("h_right_rms_vs_vof", "h_right rms vs VOF"),
             ("wet_region_difference_0.20", "wet-region diff 0.20 s"),
             ("wet_region_difference_0.35", "wet-region diff 0.35 s"),
+            ("profile_distance", "surface distance vs VOF"),
         ],
         _ => &[
             ("front_rms_raw", "front raw"),
             ("front_rms_shifted", "front shifted"),
             ("front_shift", "shift"),
+            ("profile_distance", "surface distance vs VOF"),
         ],
     }
 }
@@ -209,6 +214,47 @@ fn case_table(md: &mut String, case: &str, runs: &[&RunResult]) {
             number(speed, 0),
             status
         );
+    }
+    let _ = writeln!(md);
+}
+
+/// The free-surface distance of every run to the finest VOF run at each profile time.
+fn profile_table(md: &mut String, case: &str, runs: &[&RunResult]) {
+    let times = profile_times(case);
+    let measured = |r: &&&RunResult| {
+        times
+            .iter()
+            .any(|t| r.errors.contains_key(&format!("profile_mean_{t:.2}")))
+    };
+    if !runs.iter().any(|r| measured(&r)) {
+        return;
+    }
+    let scale = if case == "sloshing" { "depth" } else { "a" };
+    let _ = writeln!(
+        md,
+        "Free-surface distance to the finest VOF run, mean / max, over the {scale}:\n"
+    );
+    let _ = write!(md, "| method | set | resolution |");
+    for t in times {
+        let _ = write!(md, " t = {t:.2} s |");
+    }
+    let _ = writeln!(md, "\n|---|---|---|{}", "---|".repeat(times.len()));
+    for r in runs.iter().filter(|r| measured(r)) {
+        let _ = write!(
+            md,
+            "| {} | {} | {} |",
+            r.spec.method, r.spec.set, r.spec.resolution
+        );
+        for t in times {
+            let get = |kind: &str| r.errors.get(&format!("profile_{kind}_{t:.2}")).copied();
+            let _ = write!(
+                md,
+                " {} / {} |",
+                number(get("mean"), 3),
+                number(get("max"), 3)
+            );
+        }
+        let _ = writeln!(md);
     }
     let _ = writeln!(md);
 }
