@@ -80,7 +80,9 @@ impl RunFolder {
             }
             text.push_str(if point.detached { "1\n" } else { "0\n" });
         }
-        std::fs::write(&path, text).map_err(|e| Error::io(&path, e))
+        write_atomically(&path, |tmp| {
+            std::fs::write(tmp, text).map_err(|e| Error::io(tmp, e))
+        })
     }
 
     /// Writes `<stem>_<t>.csv` (t with two decimals): the points' `x,y` (y the vertical).
@@ -90,7 +92,9 @@ impl RunFolder {
         for p in points {
             text.push_str(&format!("{:.6e},{:.6e}\n", p.component(0), p.vertical()));
         }
-        std::fs::write(&path, text).map_err(|e| Error::io(&path, e))
+        write_atomically(&path, |tmp| {
+            std::fs::write(tmp, text).map_err(|e| Error::io(tmp, e))
+        })
     }
 
     /// Writes `summary.json` (keys in alphabetical order, through a JSON value).
@@ -98,7 +102,9 @@ impl RunFolder {
         let path = self.dir.join("summary.json");
         let value = serde_json::to_value(summary).expect("summary serialises");
         let text = serde_json::to_string_pretty(&value).expect("summary serialises");
-        std::fs::write(&path, text).map_err(|e| Error::io(&path, e))
+        write_atomically(&path, |tmp| {
+            std::fs::write(tmp, text).map_err(|e| Error::io(tmp, e))
+        })
     }
 
     /// Writes one `.vtp` file of the series and rewrites `particles.pvd`.
@@ -128,7 +134,9 @@ impl RunFolder {
         }
         pvd.push_str("  </Collection>\n</VTKFile>\n");
         let path = self.dir.join("particles.pvd");
-        std::fs::write(&path, pvd).map_err(|e| Error::io(&path, e))
+        write_atomically(&path, |tmp| {
+            std::fs::write(tmp, pvd).map_err(|e| Error::io(tmp, e))
+        })
     }
 }
 
@@ -205,5 +213,21 @@ pub fn write_vtp<V: Vector>(
         data: DataSet::inline(piece),
         file_path: None,
     };
-    vtk.export(path).map_err(|e| Error::io(path, e))
+    write_atomically(path, |tmp| vtk.export(tmp).map_err(|e| Error::io(path, e)))
+}
+
+/// Writes `path` through a temporary file in the same folder (`.tmp-<name>`, same extension)
+/// that is then renamed into place, so that a killed run never leaves a truncated file under
+/// the final name.
+fn write_atomically(
+    path: &Path,
+    write: impl FnOnce(&Path) -> Result<(), Error>,
+) -> Result<(), Error> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let temporary = path.with_file_name(format!(".tmp-{name}"));
+    write(&temporary)?;
+    std::fs::rename(&temporary, path).map_err(|e| Error::io(path, e))
 }

@@ -16,6 +16,7 @@ use crate::summary::Summary;
 use crate::vector::Vector;
 use std::any::Any;
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 /// Progress callback arguments.
@@ -171,6 +172,27 @@ fn build_gauges<V: Vector>(scene: &Scene) -> Vec<Box<dyn Gauge<V>>> {
         .downcast::<Vec<Box<dyn Gauge<V>>>>()
         .expect("simulations are in DVec2 or DVec3")
 }
+
+/// Set when the process is asked to stop (see [`request_stop`]).
+static STOP_REQUESTED: AtomicBool = AtomicBool::new(false);
+
+/// The [`RunError::quantity`] of a run that stopped because it was asked to.
+pub const INTERRUPTED: &str = "interrupted";
+
+/// Asks every run of the process to stop at its next step (for a SIGINT or SIGTERM handler):
+/// the run writes the gauges so far and its `summary.json` with the status "interrupted".
+pub fn request_stop() {
+    STOP_REQUESTED.store(true, Ordering::SeqCst);
+}
+
+/// Whether [`request_stop`] was called.
+pub fn stop_requested() -> bool {
+    STOP_REQUESTED.load(Ordering::SeqCst)
+}
+
+/// Wall time between two flushes of `gauges.csv`, so that a killed run keeps its gauges to
+/// within about this much of where it stopped.
+const GAUGE_FLUSH_INTERVAL: Duration = Duration::from_secs(1);
 
 /// Diagnostics sampled at gauge times.
 #[derive(Default)]
@@ -362,6 +384,7 @@ fn drive<V: Vector>(
         .as_ref()
         .is_some_and(|m| crate::scene::motion_reach(&**m, schedule.end) > 0.0);
     let started = Instant::now();
+    let mut last_flush = started;
     let failure = loop {
         let output_start = Instant::now();
         let mut outputs = DueOutputs {
@@ -375,6 +398,19 @@ fn drive<V: Vector>(
         sim.stage_times.output += output_start.elapsed();
         if energy_failure.is_some() || schedule.at_end(sim.time) {
             break energy_failure;
+        }
+        if last_flush.elapsed() >= GAUGE_FLUSH_INTERVAL {
+            folder.flush()?;
+            last_flush = Instant::now();
+        }
+        if stop_requested() {
+            break Some(RunError {
+                step: sim.step,
+                time: sim.time,
+                particle: "-".into(),
+                quantity: INTERRUPTED.into(),
+                reason: "the run was interrupted (SIGINT or SIGTERM); gauges.csv and summary.json hold it up to here".into(),
+            });
         }
         if let Err(e) = sim.advance(schedule.next_stop()) {
             break Some(e);

@@ -122,6 +122,7 @@ impl Summary {
             method: "sph".into(),
             dimension: scene.dimension,
             status: match failure {
+                Some(e) if e.quantity == crate::run::INTERRUPTED => RunStatus::Interrupted,
                 Some(_) => RunStatus::Stopped,
                 None => RunStatus::Completed,
             },
@@ -164,6 +165,8 @@ pub enum RunStatus {
     Completed,
     /// A watchdog stopped it.
     Stopped,
+    /// It was asked to stop (SIGINT or SIGTERM) before its end time.
+    Interrupted,
 }
 
 /// The diagnosis of a stopped run (the fields of [`RunError`] and its message).

@@ -86,4 +86,8 @@ pub enum VofError {
     /// A file could not be written.
     #[error("VOF output error: {0}")]
     Io(String),
+    /// The caller asked the run to stop (for example on SIGINT); the gauge files hold the run
+    /// up to `t`, and no summary is written.
+    #[error("VOF run interrupted at step {step}, t = {t:.6} s; gauges.csv holds it up to there")]
+    Interrupted { step: usize, t: f64 },
 }

@@ -40,6 +40,9 @@ pub enum CliError {
     /// The run started and stopped with a diagnosis (its folder holds what was measured).
     #[error("{0}")]
     Stopped(String),
+    /// The run was asked to stop (SIGINT or SIGTERM); its folder holds what was measured.
+    #[error("{0}")]
+    Interrupted(String),
 }
 
 impl From<SceneError> for CliError {

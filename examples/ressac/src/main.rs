@@ -156,6 +156,10 @@ fn report_outcome(result: Result<PathBuf, CliError>) -> ExitCode {
             println!("report: {}", report.display());
             ExitCode::SUCCESS
         }
+        Err(CliError::Interrupted(message)) => {
+            eprintln!("error: {message}");
+            ExitCode::from(INTERRUPTED_EXIT)
+        }
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(2)
@@ -163,8 +167,29 @@ fn report_outcome(result: Result<PathBuf, CliError>) -> ExitCode {
     }
 }
 
+/// Exit code of a run stopped by SIGINT or SIGTERM (128 + SIGINT, as shells report it).
+const INTERRUPTED_EXIT: u8 = 130;
+
+/// On SIGINT or SIGTERM, every run stops at its next step and writes its gauges and
+/// summary; a second signal exits at once.
+fn stop_on_signals() {
+    let handler = || {
+        if ressac_core::run::stop_requested() {
+            std::process::exit(INTERRUPTED_EXIT as i32);
+        }
+        eprintln!("\nstopping after the current step (send the signal again to quit now)");
+        ressac_core::run::request_stop();
+    };
+    if let Err(e) = ctrlc::set_handler(handler) {
+        eprintln!(
+            "warning: no signal handler ({e}): an interrupted run keeps only its flushed gauges"
+        );
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    stop_on_signals();
     match cli.command {
         Command::Lobovsky { runs } => {
             for dir in runs {
@@ -278,12 +303,27 @@ fn run(
         }
         Err(CliError::Stopped(message)) => {
             eprintln!("error: {message}");
-            eprintln!(
-                "(gauges so far, summary.json and failure_neighbourhood.vtp are in {})",
-                out.display()
-            );
+            eprintln!("({} in {})", kept_files(out), out.display());
             ExitCode::from(3)
         }
+        Err(CliError::Interrupted(message)) => {
+            eprintln!("error: {message}");
+            eprintln!("({} in {})", kept_files(out), out.display());
+            ExitCode::from(INTERRUPTED_EXIT)
+        }
+    }
+}
+
+/// The files a stopped run left, of those a user looks at first.
+fn kept_files(out: &Path) -> String {
+    let kept: Vec<&str> = ["gauges.csv", "summary.json", "failure_neighbourhood.vtp"]
+        .into_iter()
+        .filter(|f| out.join(f).exists())
+        .collect();
+    if kept.is_empty() {
+        "no files".into()
+    } else {
+        kept.join(", ")
     }
 }
 

@@ -80,6 +80,9 @@ fn run_sph(
         return Err(e);
     }
     if let Some(failure) = outcome.failure {
+        if failure.quantity == ressac_core::run::INTERRUPTED {
+            return Err(CliError::Interrupted(failure.to_string()));
+        }
         return Err(CliError::Stopped(failure.to_string()));
     }
     Ok(serde_json::to_value(&outcome.summary).expect("summary serialises"))
@@ -104,18 +107,27 @@ fn run_vof(
     });
     let mut vof_progress = |t: f64, end: f64| progress(t, end);
     let mut error_failure = None;
-    let summary =
-        ressac_vof::run_with_summary_hook(&scene, out, &mut vof_progress, &mut |summary, dir| {
-            if reference.is_some() {
-                match errors_of(dir, reference.as_ref()) {
-                    Ok(errors) => {
-                        summary.errors = serde_json::to_value(errors).expect("errors serialise")
-                    }
-                    Err(e) => error_failure = Some(e),
+    let mut add_errors = |summary: &mut ressac_vof::VofSummary, dir: &Path| {
+        if reference.is_some() {
+            match errors_of(dir, reference.as_ref()) {
+                Ok(errors) => {
+                    summary.errors = serde_json::to_value(errors).expect("errors serialise")
                 }
+                Err(e) => error_failure = Some(e),
             }
-        })
-        .map_err(|e| CliError::Stopped(e.to_string()))?;
+        }
+    };
+    let summary = ressac_vof::run_with_summary_hook(
+        &scene,
+        out,
+        &mut vof_progress,
+        &mut add_errors,
+        &ressac_core::run::stop_requested,
+    )
+    .map_err(|e| match e {
+        ressac_vof::VofError::Interrupted { .. } => CliError::Interrupted(e.to_string()),
+        _ => CliError::Stopped(e.to_string()),
+    })?;
     if let Some(e) = error_failure {
         return Err(e);
     }
@@ -173,7 +185,7 @@ pub fn run_or_reuse(
     let recorded = std::fs::read_to_string(dir.join("spec.json"))
         .ok()
         .and_then(|t| serde_json::from_str::<Value>(&t).ok());
-    if reuse && recorded.as_ref() == Some(&spec) {
+    if reuse && recorded.as_ref() == Some(&spec) && folder_is_whole(dir) {
         if let Ok(summary) = read_summary(dir) {
             let failure = match summary.get("failure") {
                 Some(Value::String(m)) => Some(m.clone()),
@@ -189,6 +201,33 @@ pub fn run_or_reuse(
     create_output_dir(dir)?;
     std::fs::write(dir.join("spec.json"), spec.to_string())
         .map_err(|e| CliError::Input(format!("{}: {e}", dir.display())))?;
+    // A stale summary must not stand for this run if it stops before writing its own.
+    let _ = std::fs::remove_file(dir.join("summary.json"));
     let outcome = run_text(scene_text, overrides, dir, progress);
+    if let Err(CliError::Interrupted(message)) = outcome {
+        return Err(CliError::Interrupted(message));
+    }
     Ok((read_summary(dir).ok(), outcome.err().map(|e| e.to_string())))
+}
+
+/// Whether a run folder holds a finished run: a `summary.json` that parses and does not say
+/// "interrupted", and a `gauges.csv` with a header, at least one row and a last line that
+/// ends with a newline and has as many fields as the header.
+fn folder_is_whole(dir: &Path) -> bool {
+    let Ok(summary) = read_summary(dir) else {
+        return false;
+    };
+    if summary.get("status").and_then(Value::as_str) == Some("interrupted") {
+        return false;
+    }
+    let Ok(gauges) = std::fs::read_to_string(dir.join("gauges.csv")) else {
+        return false;
+    };
+    let mut lines = gauges.lines();
+    let (Some(header), Some(last)) = (lines.next(), gauges.lines().last()) else {
+        return false;
+    };
+    gauges.ends_with('\n')
+        && gauges.lines().count() >= 2
+        && last.split(',').count() == header.split(',').count()
 }

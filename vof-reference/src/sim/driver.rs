@@ -92,17 +92,19 @@ pub fn run(
     out_dir: &Path,
     progress: &mut dyn FnMut(f64, f64),
 ) -> Result<VofSummary, VofError> {
-    run_with_summary_hook(scene, out_dir, progress, &mut |_, _| {})
+    run_with_summary_hook(scene, out_dir, progress, &mut |_, _| {}, &|| false)
 }
 
 /// [`run`], with `hook` called on the finished summary (and the output folder, whose gauge
 /// files are complete) before `summary.json` is written, so a caller can add what it
-/// computes from the output (for example errors against experiment) in one write.
+/// computes from the output (for example errors against experiment) in one write; the run
+/// stops with [`VofError::Interrupted`] at the first step where `stop()` is true.
 pub fn run_with_summary_hook(
     scene: &VofScene,
     out_dir: &Path,
     progress: &mut dyn FnMut(f64, f64),
     hook: &mut dyn FnMut(&mut VofSummary, &Path),
+    stop: &dyn Fn() -> bool,
 ) -> Result<VofSummary, VofError> {
     scene.validate()?;
     std::fs::create_dir_all(out_dir).map_err(|e| output::io_err(out_dir, e))?;
@@ -114,6 +116,13 @@ pub fn run_with_summary_hook(
     rec.observe(&sim)?;
     progress(0.0, end);
     while sim.t < end - 1e-12 {
+        if stop() {
+            rec.finish()?;
+            return Err(VofError::Interrupted {
+                step: sim.step,
+                t: sim.t,
+            });
+        }
         let t = sim.t;
         let t_next = next_instant(scene, &rec.profiles, t);
         let dt = clamp_dt(t, sim.stable_dt(), t_next);

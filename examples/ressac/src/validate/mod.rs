@@ -94,6 +94,8 @@ struct MatrixSizes {
     tank_end: f64,
     /// VOF cells across the dam-break tank.
     grids: Vec<usize>,
+    /// VOF cells across the obstacle case's tank (the obstacle must hold a cell centre).
+    obstacle_grids: Vec<usize>,
     /// VOF cells across and up the sloshing tank.
     tank_grids: Vec<(usize, usize)>,
 }
@@ -110,6 +112,7 @@ impl MatrixSizes {
                 tank: vec![20, 40, 61],
                 tank_end: 2.0,
                 grids: vec![12, 24, 48],
+                obstacle_grids: vec![14, 28, 56],
                 tank_grids: vec![(16, 8), (32, 16), (64, 32)],
             },
             // The paper's resolutions (81 and 163 particles across the sloshing tank) and
@@ -122,6 +125,7 @@ impl MatrixSizes {
                 tank: vec![41, 81, 163],
                 tank_end: 4.0,
                 grids: vec![32, 64, 128],
+                obstacle_grids: vec![32, 64, 128],
                 tank_grids: vec![(40, 20), (80, 40), (160, 80)],
             },
         }
@@ -137,7 +141,8 @@ pub fn matrix(mode: Mode) -> Vec<RunSpec> {
         .iter()
         .map(|n| (format!("a/{n}"), a / *n as f64))
         .collect();
-    let grids: Vec<(usize, usize)> = sizes.grids.iter().map(|&n| (n, n)).collect();
+    let square =
+        |sizes: &[usize]| -> Vec<(usize, usize)> { sizes.iter().map(|&n| (n, n)).collect() };
     let tank: Vec<(String, f64)> = sizes
         .tank
         .iter()
@@ -147,9 +152,13 @@ pub fn matrix(mode: Mode) -> Vec<RunSpec> {
         })
         .collect();
     let mut runs = Vec::new();
-    for (case, end) in [
-        ("dam_break", sizes.column_end),
-        ("obstacle", sizes.obstacle_end),
+    for (case, end, grids) in [
+        ("dam_break", sizes.column_end, square(&sizes.grids)),
+        (
+            "obstacle",
+            sizes.obstacle_end,
+            square(&sizes.obstacle_grids),
+        ),
     ] {
         runs.extend(case_runs(case, end, &column, &grids));
     }
