@@ -85,12 +85,20 @@ impl RunFolder {
         })
     }
 
-    /// Writes `<stem>_<t>.csv` (t with two decimals): the points' `x,y` (y the vertical).
-    pub fn points<V: Vector>(&self, stem: &str, t: f64, points: &[V]) -> Result<(), Error> {
-        let path = self.dir.join(format!("{stem}_{t:.2}.csv"));
-        let mut text = String::from("x,y\n");
-        for p in points {
-            text.push_str(&format!("{:.6e},{:.6e}\n", p.component(0), p.vertical()));
+    /// Writes `fluid_<t>.csv` (t with two decimals): every coordinate of each fluid particle
+    /// (tank frame) and its pressure, Pa.
+    pub fn fluid<V: Vector>(&self, t: f64, positions: &[V], pressure: &[f64]) -> Result<(), Error> {
+        let path = self.dir.join(format!("fluid_{t:.2}.csv"));
+        let mut text = String::from(if V::DIM == 2 {
+            "x,y,pressure\n"
+        } else {
+            "x,y,z,pressure\n"
+        });
+        for (x, p) in positions.iter().zip(pressure) {
+            for a in 0..V::DIM {
+                text.push_str(&format!("{:.6e},", x.component(a)));
+            }
+            text.push_str(&format!("{p:.6e}\n"));
         }
         write_atomically(&path, |tmp| {
             std::fs::write(tmp, text).map_err(|e| Error::io(tmp, e))

@@ -466,10 +466,10 @@ impl<V: Vector> DueOutputs<'_, V> {
         while let Some(t) = self.schedule.surface_due(sim.time) {
             self.folder.surface(t, &free_surface(&view))?;
             if self.scene.output.fluid_snapshots {
-                let fluid: Vec<V> = (0..sim.system.particles.fluid_count)
-                    .map(|i| view.tank_position(i))
-                    .collect();
-                self.folder.points("fluid", t, &fluid)?;
+                let nf = sim.system.particles.fluid_count;
+                let fluid: Vec<V> = (0..nf).map(|i| view.tank_position(i)).collect();
+                self.folder
+                    .fluid(t, &fluid, &sim.system.particles.pressure[..nf])?;
             }
             self.schedule.surfaces_written += 1;
         }

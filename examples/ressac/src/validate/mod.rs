@@ -191,6 +191,8 @@ fn case_runs(
                 format!("resolution.spacing={spacing}"),
                 format!("run.end_time={end}"),
                 "output.vtk_interval=0".into(),
+                // Particles and pressures at the profile times, for the report's pictures.
+                "output.fluid_snapshots=true".into(),
             ];
             overrides.extend(extra.iter().cloned());
             runs.push(RunSpec {
@@ -384,10 +386,11 @@ mod tests {
                 format!("resolution.spacing={}", 0.146 / 10.0),
                 "run.end_time=0.6".to_string(),
                 "output.vtk_interval=0".to_string(),
+                "output.fluid_snapshots=true".to_string(),
             ]
         );
         assert_eq!(
-            runs[3].overrides[3..],
+            runs[3].overrides[4..],
             crate::recommended_set().unwrap()[..]
         );
         assert_eq!(

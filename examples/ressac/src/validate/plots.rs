@@ -36,6 +36,7 @@ pub fn case_plots(
     error_against_time_plot(md, out, case, runs, &PROFILE_ERROR)?;
     for &t in profile_times(case) {
         profile_plot(md, out, case, t, runs)?;
+        particle_pictures(md, out, case, t, runs)?;
     }
     Ok(())
 }
@@ -239,6 +240,178 @@ fn profile_plot(
     Ok(())
 }
 
+/// At time t, the particles of the finest run of each SPH set coloured by pressure (over
+/// ρ g H, H the water depth or column height), with the finest VOF run's c = 0.5 contour on
+/// top (`fluid_<t>.csv` and `surface_<t>.csv`).
+fn particle_pictures(
+    md: &mut String,
+    out: &Path,
+    case: &str,
+    t: f64,
+    runs: &[&RunResult],
+) -> Result<(), CliError> {
+    let file_at = |r: &RunResult, stem: &str| r.dir.join(format!("{stem}_{t:.2}.csv"));
+    let contour = runs
+        .iter()
+        .filter(|r| r.spec.method == "vof" && r.failure.is_none())
+        .max_by_key(|r| r.spec.level)
+        .and_then(|r| metrics::read_points(&file_at(r, "surface")))
+        .unwrap_or_default();
+    let depth = if case == "sloshing" {
+        0.12
+    } else {
+        2.0 * COLUMN_WIDTH
+    };
+    let scale = 1000.0 * 9.81 * depth;
+    for r in runs
+        .iter()
+        .filter(|r| r.spec.method == "sph" && r.spec.level == 2)
+    {
+        let Some(particles) = read_columns(&file_at(r, "fluid"), 3) else {
+            continue;
+        };
+        let particles: Vec<(f64, f64, f64)> = particles
+            .into_iter()
+            .map(|v| (v[0], v[1], v[2] / scale))
+            .collect();
+        let file = format!("{case}_particles_{}_{t:.2}.svg", r.spec.set);
+        let title = format!(
+            "{case}, t = {t:.2} s: {} particles by p / (ρ g H), H = {depth:.3} m; black: VOF c = 0.5",
+            r.label()
+        );
+        pressure_picture(&out.join(&file), &title, &particles, &contour).map_err(plot_error)?;
+        let _ = writeln!(md, "![{case} particles {} {t:.2}]({file})\n", r.spec.set);
+    }
+    Ok(())
+}
+
+/// The rows of a CSV file with a header whose first `columns` cells are numbers.
+fn read_columns(path: &Path, columns: usize) -> Option<Vec<Vec<f64>>> {
+    let text = std::fs::read_to_string(path).ok()?;
+    Some(
+        text.lines()
+            .skip(1)
+            .filter_map(|l| {
+                let row: Vec<f64> = l
+                    .split(',')
+                    .take(columns)
+                    .filter_map(|v| v.trim().parse().ok())
+                    .collect();
+                (row.len() == columns).then_some(row)
+            })
+            .collect(),
+    )
+}
+
+/// A colour of the viridis map (five anchors, linear between them) for v in [0, 1].
+fn viridis(v: f64) -> RGBColor {
+    const ANCHORS: [(f64, f64, f64); 5] = [
+        (68.0, 1.0, 84.0),
+        (59.0, 82.0, 139.0),
+        (33.0, 145.0, 140.0),
+        (94.0, 201.0, 98.0),
+        (253.0, 231.0, 37.0),
+    ];
+    let x = v.clamp(0.0, 1.0) * (ANCHORS.len() - 1) as f64;
+    let k = (x.floor() as usize).min(ANCHORS.len() - 2);
+    let s = x - k as f64;
+    let (a, b) = (ANCHORS[k], ANCHORS[k + 1]);
+    let mix = |p: f64, q: f64| (p + s * (q - p)).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// Particles `(x, y, value)` coloured by value on the viridis map from 0 to the 99th
+/// percentile (at least 1), the `contour` points in black on top, equal axes, and a colour
+/// bar beside.
+fn pressure_picture(
+    path: &Path,
+    title: &str,
+    particles: &[(f64, f64, f64)],
+    contour: &[(f64, f64)],
+) -> Result<(), String> {
+    let mut values: Vec<f64> = particles
+        .iter()
+        .map(|p| p.2)
+        .filter(|v| v.is_finite())
+        .collect();
+    values.sort_by(f64::total_cmp);
+    let top = values
+        .get(values.len().saturating_sub(1) * 99 / 100)
+        .copied()
+        .unwrap_or(1.0)
+        .max(1.0);
+    let xs = particles
+        .iter()
+        .map(|p| p.0)
+        .chain(contour.iter().map(|p| p.0));
+    let ys = particles
+        .iter()
+        .map(|p| p.1)
+        .chain(contour.iter().map(|p| p.1));
+    let (x0, x1) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |r, v| {
+        (r.0.min(v), r.1.max(v))
+    });
+    let (y0, y1) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |r, v| {
+        (r.0.min(v), r.1.max(v))
+    });
+    if !(x0.is_finite() && y0.is_finite()) {
+        return Ok(());
+    }
+    let (x0, x1, y0, y1) = (x0.min(0.0), x1, y0.min(0.0), y1);
+    let width = 900u32;
+    let height =
+        ((width - 90) as f64 * (y1 - y0) / (x1 - x0).max(1e-9) + 90.0).clamp(260.0, 800.0) as u32;
+    let root = SVGBackend::new(path, (width + 140, height)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let (main, side) = root.split_horizontally(width);
+    let mut chart = ChartBuilder::on(&main)
+        .caption(title, ("sans-serif", 15))
+        .margin(10)
+        .x_label_area_size(35)
+        .y_label_area_size(55)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc("x (m)")
+        .y_desc("y (m)")
+        .x_labels(10)
+        .y_labels(8)
+        .draw()
+        .map_err(|e| e.to_string())?;
+    chart
+        .draw_series(
+            particles
+                .iter()
+                .map(|&(x, y, v)| Circle::new((x, y), 2, viridis(v / top).filled())),
+        )
+        .map_err(|e| e.to_string())?;
+    chart
+        .draw_series(contour.iter().map(|&p| Circle::new(p, 1, BLACK.filled())))
+        .map_err(|e| e.to_string())?;
+    let mut bar = ChartBuilder::on(&side)
+        .margin_top(40)
+        .margin_bottom(45)
+        .margin_right(10)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0.0..1.0, 0.0..top)
+        .map_err(|e| e.to_string())?;
+    bar.configure_mesh()
+        .disable_x_mesh()
+        .disable_x_axis()
+        .y_desc("p / (ρ g H)")
+        .y_labels(8)
+        .draw()
+        .map_err(|e| e.to_string())?;
+    let steps = 100;
+    bar.draw_series((0..steps).map(|k| {
+        let (a, b) = (k as f64 / steps as f64, (k + 1) as f64 / steps as f64);
+        Rectangle::new([(0.0, a * top), (1.0, b * top)], viridis(a).filled())
+    }))
+    .map_err(|e| e.to_string())?;
+    root.present().map_err(|e| e.to_string())
+}
+
 /// The trapped air pocket of the VOF obstacle runs (`air_pocket.csv`): the largest pocket's
 /// area and its mean pressure above the open air, over time.
 fn air_pocket_plots(md: &mut String, out: &Path, runs: &[&RunResult]) -> Result<(), CliError> {
@@ -324,7 +497,8 @@ impl Series {
     }
 }
 
-const PALETTE: [RGBColor; 8] = [
+/// Ten colours (the Tableau 10 set): the time-series plots have at most ten lines.
+const PALETTE: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
     RGBColor(44, 160, 44),
@@ -332,7 +506,25 @@ const PALETTE: [RGBColor; 8] = [
     RGBColor(148, 103, 189),
     RGBColor(140, 86, 75),
     RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
     RGBColor(23, 190, 207),
+];
+
+/// Marker shapes, cycled apart from the colours so that series k and k + 10 still differ.
+#[derive(Clone, Copy)]
+enum Marker {
+    Circle,
+    Triangle,
+    Square,
+    Cross,
+}
+
+const MARKERS: [Marker; 4] = [
+    Marker::Circle,
+    Marker::Triangle,
+    Marker::Square,
+    Marker::Cross,
 ];
 
 fn bounds(series: &[Series], log_x: bool, log_y: bool) -> ((f64, f64), (f64, f64)) {
@@ -361,8 +553,8 @@ fn bounds(series: &[Series], log_x: bool, log_y: bool) -> ((f64, f64), (f64, f64
     (pad(x, log_x), pad(y, log_y))
 }
 
-/// Draws the series into an SVG file. `log_x`/`log_y` use logarithmic axes; `equal` keeps
-/// the aspect ratio of the data (for free-surface profiles).
+/// Draws the series into an SVG file, with the legend beside the plot (it covers no curve).
+/// `log_x`/`log_y` use logarithmic axes.
 pub fn plot(
     path: &Path,
     title: &str,
@@ -372,15 +564,17 @@ pub fn plot(
     log_x: bool,
     log_y: bool,
 ) -> Result<(), String> {
-    let root = SVGBackend::new(path, (900, 560)).into_drawing_area();
+    let root = SVGBackend::new(path, (1180, 560)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let (main, side) = root.split_horizontally(900);
     let ((x0, x1), (y0, y1)) = bounds(series, log_x, log_y);
-    let mut builder = ChartBuilder::on(&root);
+    let mut builder = ChartBuilder::on(&main);
     builder
-        .caption(title, ("sans-serif", 20))
+        .caption(title, ("sans-serif", 18))
         .margin(12)
         .x_label_area_size(40)
-        .y_label_area_size(60);
+        .y_label_area_size(70);
+    let style = |k: usize| (PALETTE[k % PALETTE.len()], MARKERS[k % MARKERS.len()]);
     macro_rules! draw {
         ($chart:expr) => {{
             let mut chart = $chart;
@@ -388,10 +582,12 @@ pub fn plot(
                 .configure_mesh()
                 .x_desc(x_label)
                 .y_desc(y_label)
+                .x_labels(12)
+                .y_labels(12)
                 .draw()
                 .map_err(|e| e.to_string())?;
             for (k, s) in series.iter().enumerate() {
-                let color = PALETTE[k % PALETTE.len()];
+                let (color, marker) = style(k);
                 let pts: Vec<(f64, f64)> = s
                     .points
                     .iter()
@@ -403,28 +599,39 @@ pub fn plot(
                             && (!log_y || *b > 0.0)
                     })
                     .collect();
-                let anno = match s.style {
-                    Style::Line => chart
-                        .draw_series(LineSeries::new(pts, color.stroke_width(2)))
-                        .map_err(|e| e.to_string())?,
-                    Style::Points => chart
-                        .draw_series(pts.into_iter().map(|p| Circle::new(p, 4, color.filled())))
-                        .map_err(|e| e.to_string())?,
-                    Style::Dots => chart
-                        .draw_series(pts.into_iter().map(|p| Circle::new(p, 1, color.filled())))
-                        .map_err(|e| e.to_string())?,
-                };
-                anno.label(s.label.clone()).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(3))
-                });
+                match s.style {
+                    Style::Line => {
+                        chart
+                            .draw_series(LineSeries::new(pts, color.stroke_width(2)))
+                            .map_err(|e| e.to_string())?;
+                    }
+                    Style::Points => {
+                        let style = ShapeStyle::from(color);
+                        let points = pts.into_iter();
+                        match marker {
+                            Marker::Circle => {
+                                chart.draw_series(points.map(|p| Circle::new(p, 4, style.filled())))
+                            }
+                            Marker::Triangle => chart.draw_series(
+                                points.map(|p| TriangleMarker::new(p, 5, style.filled())),
+                            ),
+                            Marker::Square => chart.draw_series(points.map(|p| {
+                                EmptyElement::at(p)
+                                    + Rectangle::new([(-4, -4), (4, 4)], style.filled())
+                            })),
+                            Marker::Cross => chart.draw_series(
+                                points.map(|p| Cross::new(p, 5, style.stroke_width(2))),
+                            ),
+                        }
+                        .map_err(|e| e.to_string())?;
+                    }
+                    Style::Dots => {
+                        chart
+                            .draw_series(pts.into_iter().map(|p| Circle::new(p, 1, color.filled())))
+                            .map_err(|e| e.to_string())?;
+                    }
+                }
             }
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .position(SeriesLabelPosition::UpperRight)
-                .draw()
-                .map_err(|e| e.to_string())?;
         }};
     }
     match (log_x, log_y) {
@@ -440,6 +647,43 @@ pub fn plot(
         (true, true) => draw!(builder
             .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
             .map_err(|e| e.to_string())?),
+    }
+    // The legend: one row per series, its line or marker and its label.
+    for (k, s) in series.iter().enumerate() {
+        let (color, marker) = style(k);
+        let y = 50 + 22 * k as i32;
+        match s.style {
+            Style::Line => side
+                .draw(&PathElement::new(
+                    vec![(8, y), (32, y)],
+                    color.stroke_width(3),
+                ))
+                .map_err(|e| e.to_string())?,
+            Style::Points => {
+                let (p, size, style) = ((20, y), 5, ShapeStyle::from(color));
+                match marker {
+                    Marker::Circle => side.draw(&Circle::new(p, size, style.filled())),
+                    Marker::Triangle => {
+                        side.draw(&TriangleMarker::new(p, size + 1, style.filled()))
+                    }
+                    Marker::Square => side.draw(&Rectangle::new(
+                        [(p.0 - size, p.1 - size), (p.0 + size, p.1 + size)],
+                        style.filled(),
+                    )),
+                    Marker::Cross => side.draw(&Cross::new(p, size + 1, style.stroke_width(2))),
+                }
+                .map_err(|e| e.to_string())?
+            }
+            Style::Dots => side
+                .draw(&Circle::new((20, y), 3, color.filled()))
+                .map_err(|e| e.to_string())?,
+        }
+        side.draw(&Text::new(
+            s.label.clone(),
+            (40, y - 7),
+            ("sans-serif", 14).into_font(),
+        ))
+        .map_err(|e| e.to_string())?;
     }
     root.present().map_err(|e| e.to_string())
 }

@@ -15,7 +15,7 @@ const ERROR_DEFINITIONS: [&str; 6] = [
     "**Dam-break front** (cases 2 and 3): for each Martin & Moyce (1952) Table 2 station `Z_i = x_front/a` inside the tank, the simulated arrival time is the first time `x_front` reaches `Z_i a` (linear interpolation between gauge rows), in units of `T = t sqrt(2g/a)`. *Raw*: RMS of `T_sim − T_exp`. *Shifted*: RMS after removing the best constant shift (the mean difference, also given), which absorbs the gate-opening delay of the experiment. Martin & Moyce's front lags simulations (the gate takes time to open), so a negative shift is expected.",
     "**Sloshing** (case 1): RMS of the `y_left`, `y_right` differences against the finest VOF run over 0 ≤ t ≤ min(3.5 s, end), divided by the water depth 0.12 m; first roof contact time.",
     "**Obstacle** (case 3): the front error over the stations before the obstacle (Z < 2), and the RMS of `h_left`, `h_right` against the finest VOF run divided by the column height 2a.",
-    "**Mass error**: relative change of the total water mass. **Observed order**: `log2(e_k / e_(k+1))` between successive resolutions (each doubles the last).",
+    "**Mass error**: relative change of the total water mass. **Observed order**: `ln(e_k / e_(k+1)) / ln(Δx_k / Δx_(k+1))` between successive resolutions.",
     "**Free-surface distance** (every case): at each profile time, the distance between the run's free surface and the finest VOF run's c = 0.5 contour (`surface_<t>.csv` of both), over the case's length (the water depth 0.12 m for sloshing, a for the dam breaks). SPH's surface is the level set C = 0.5 of the colour function Σ_j V_j W(|x − x_j|), with the wall particles counted as water and crossings made mostly by wall particles dropped, sampled on a lattice of spacing Δx/2; VOF's is the c = 0.5 contour by marching squares on the cell centres. The distance of a point to a curve is to the nearest segment between two close samples; *mean* is the mean of the two one-sided mean distances, *max* the largest point distance either way (Hausdorff). The table's *surface distance vs VOF* is the mean over the profile times.",
     "**Wet region** (case 3): at t = 0.20 and 0.35 s, the area of the symmetric difference between a run's wet region and the finest VOF run's, divided by the water area 2a². Both regions are rasterised on a 1 mm grid over the tank: SPH is wet where the colour function Σ_j Δx² W(|x − x_j|) of the fluid particles (`fluid_<t>.csv`; Wendland C2, h = 1.3 Δx) is at least 1/2, a VOF cell is wet where its water fraction c ≥ 0.5 (`fraction_<t>.csv`). The mean over the two times is the case's main error (Pareto front, observed order).\n",
 ];
@@ -259,33 +259,51 @@ fn profile_table(md: &mut String, case: &str, runs: &[&RunResult]) {
     let _ = writeln!(md);
 }
 
-/// Observed orders of the main error between successive resolutions, per method and set.
+/// Observed orders of the main error and of the free-surface distance between successive
+/// resolutions, per method and set.
 fn convergence(md: &mut String, runs: &[&RunResult]) {
-    let _ = writeln!(md, "Observed order of convergence of the main error (dam break: shifted front error; sloshing: wall-height error against VOF; obstacle: mean wet-region difference against VOF, or the shifted front error where the wet regions are missing):\n");
+    let _ = writeln!(md, "Observed order of convergence of the main error (dam break: shifted front error; sloshing: wall-height error against VOF; obstacle: mean wet-region difference against VOF, or the shifted front error where the wet regions are missing), then of the free-surface distance to the finest VOF run:\n");
+    let profile = |r: &RunResult| r.errors.get("profile_distance").copied();
     for (method, set) in method_sets(runs) {
-        let errors: Vec<Option<f64>> = runs
+        let group: Vec<&&RunResult> = runs
             .iter()
             .filter(|r| r.spec.method == method && r.spec.set == set)
-            .map(|r| main_error(r))
             .collect();
-        let orders: Vec<String> = errors
-            .windows(2)
-            .map(|w| match (w[0], w[1]) {
-                (Some(a), Some(b)) if a > 0.0 && b > 0.0 => format!("{:.2}", (a / b).log2()),
-                _ => "–".into(),
-            })
-            .collect();
-        let _ = writeln!(
-            md,
-            "- {method} {set}: {}",
+        let orders = |error: &dyn Fn(&RunResult) -> Option<f64>| -> String {
+            let points: Vec<(Option<f64>, Option<f64>)> =
+                group.iter().map(|r| (spacing(r), error(r))).collect();
+            let orders: Vec<String> = points
+                .windows(2)
+                .map(|w| match (w[0], w[1]) {
+                    ((Some(h0), Some(a)), (Some(h1), Some(b))) if a > 0.0 && b > 0.0 && h0 > h1 => {
+                        format!("{:.2}", (a / b).ln() / (h0 / h1).ln())
+                    }
+                    _ => "–".into(),
+                })
+                .collect();
             if orders.is_empty() {
                 "–".into()
             } else {
                 orders.join(", ")
             }
+        };
+        let _ = writeln!(
+            md,
+            "- {method} {set}: main error {}; surface distance {}",
+            orders(&|r| main_error(r)),
+            orders(&profile)
         );
     }
     let _ = writeln!(md);
+}
+
+/// A run's spacing (SPH) or cell width (VOF), m, from its summary.
+fn spacing(r: &RunResult) -> Option<f64> {
+    let resolution = r.summary.as_ref()?.get("resolution")?;
+    resolution
+        .get("spacing")
+        .or(resolution.get("dx"))
+        .and_then(Value::as_f64)
 }
 
 /// How much the VOF reference itself changes between its two finest grids.
