@@ -198,7 +198,7 @@ fn pareto(points: &[(String, f64, f64)]) -> Vec<String> {
         .collect()
 }
 
-/// The free surface at time t of the finest run of each method and set (`surface_<t>.csv`).
+/// The free surface at time t of every run (`surface_<t>.csv`): SPH as dots, VOF as markers.
 fn profile_plot(
     md: &mut String,
     out: &Path,
@@ -207,7 +207,7 @@ fn profile_plot(
     runs: &[&RunResult],
 ) -> Result<(), CliError> {
     let mut series = Vec::new();
-    for r in runs.iter().filter(|r| r.spec.level == 2) {
+    for r in runs {
         let Some(points) = metrics::read_points(&r.dir.join(format!("surface_{t:.2}.csv"))) else {
             continue;
         };
