@@ -205,8 +205,43 @@ impl Scene {
                 ));
             }
         }
+        self.validate_time_scales()?;
         let reference = self.resolved().eos_reference();
         self.eos.calibrate(reference)
+    }
+
+    /// Output intervals and a fixed time step against the scene's CFL time step cfl·h/c0:
+    /// shorter than a hundredth of it, every step would be cut into a hundred pieces or more
+    /// (a run that seems to hang, or whose time step looks as if it collapsed).
+    fn validate_time_scales(&self) -> Result<(), SceneError> {
+        let c0 = self.sound_speed();
+        if !(c0.is_finite() && c0 > 0.0) {
+            return Err(SceneError::invalid(
+                "physics.sound_speed",
+                c0,
+                "the reference sound speed must be positive and finite (check physics.gravity, the water height and physics.sound_speed_factor)",
+            ));
+        }
+        let cfl_step = self.run.cfl * self.smoothing_length() / c0;
+        let intervals = [
+            ("run.gauge_interval", Some(self.run.gauge_interval)),
+            ("output.vtk_interval", Some(self.output.vtk_interval)),
+            ("run.fixed_time_step", self.run.fixed_time_step),
+        ];
+        for (field, value) in intervals {
+            if let Some(value) = value.filter(|v| *v > 0.0) {
+                if value < 0.01 * cfl_step {
+                    return Err(SceneError::invalid(
+                        field,
+                        value,
+                        format!(
+                            "shorter than a hundredth of the CFL time step cfl·h/c0 = {cfl_step:.3e} s"
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
     }
 
     /// The water blocks and obstacles: inside the tank, thicker than a particle, apart.

@@ -258,11 +258,12 @@ impl RunControl {
     /// Checks the run control.
     pub fn validate(&self) -> Result<(), SceneError> {
         check_positive("run.end_time", self.end_time)?;
-        if !(self.cfl > 0.0 && self.cfl <= 1.0) {
+        // Below 0.01 a run takes a hundred times the steps it needs.
+        if !(self.cfl >= 0.01 && self.cfl <= 1.0) {
             return Err(SceneError::invalid(
                 "run.cfl",
                 self.cfl,
-                "must be in (0, 1]",
+                "must be in [0.01, 1]",
             ));
         }
         check_positive("run.gauge_interval", self.gauge_interval)?;

@@ -321,6 +321,11 @@ impl<V: Vector> Simulation<V> {
             }
             None => self.adaptive_time_step(),
         };
+        // The collapse watchdog reads the adaptive step, before it is cut to land on an
+        // output time (a short output interval is not a collapse; a fixed step is chosen).
+        if which != TimeStepCriterion::Fixed {
+            self.check_time_step(dt)?;
+        }
         let remaining = limit - self.time;
         if remaining > 0.0 && dt >= remaining * (1.0 - 1e-9) {
             dt = remaining;
@@ -328,7 +333,6 @@ impl<V: Vector> Simulation<V> {
         } else {
             self.time_steps.count(which);
         }
-        self.check_time_step(dt)?;
         self.time_steps.min_dt = self.time_steps.min_dt.min(dt);
         self.time_steps.max_dt = self.time_steps.max_dt.max(dt);
         let interaction_before = self.system.interaction_time;

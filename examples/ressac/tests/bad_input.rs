@@ -209,6 +209,36 @@ fn cases() -> Vec<(&'static str, String, Vec<String>, Vec<&'static str>)> {
             vec!["eos.gamma", "0.2"],
         ),
         (
+            "gauge interval far below the time step",
+            base.clone(),
+            set("run.gauge_interval=1e-9"),
+            vec!["run.gauge_interval", "CFL time step"],
+        ),
+        (
+            "VTK interval far below the time step",
+            base.clone(),
+            set("output.vtk_interval=1e-12"),
+            vec!["output.vtk_interval", "CFL time step"],
+        ),
+        (
+            "fixed time step far below the CFL step",
+            base.clone(),
+            set("run.fixed_time_step=1e-12"),
+            vec!["run.fixed_time_step", "CFL time step"],
+        ),
+        (
+            "CFL number of 1e-300 (the run would never advance)",
+            base.clone(),
+            set("run.cfl=1e-300"),
+            vec!["run.cfl", "[0.01, 1]"],
+        ),
+        (
+            "no gravity and no sound speed",
+            base.clone(),
+            set("physics.gravity=[0.0, 0.0]"),
+            vec!["sound_speed", "gravity"],
+        ),
+        (
             "probe with three coordinates",
             edit("position = [0.2, 0.0]", "position = [0.2, 0.0, 0.1]"),
             vec![],
