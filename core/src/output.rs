@@ -24,6 +24,7 @@ impl RunFolder {
     /// Creates the folder (and parents) and the gauge file with its header.
     pub fn create(dir: &Path, columns: &[String]) -> Result<Self, Error> {
         std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        clear_run_outputs(dir)?;
         let path = dir.join("gauges.csv");
         let file = File::create(&path).map_err(|e| Error::io(&path, e))?;
         let mut gauges = BufWriter::new(file);
@@ -238,4 +239,25 @@ fn write_atomically(
     let temporary = path.with_file_name(format!(".tmp-{name}"));
     write(&temporary)?;
     std::fs::rename(&temporary, path).map_err(|e| Error::io(path, e))
+}
+
+/// Deletes the files an earlier SPH run wrote into `dir` (gauges, summary, VTK series,
+/// surfaces, fluid snapshots, failure neighbourhood, temporaries), so that the folder holds
+/// one run only. Other files are left alone.
+pub fn clear_run_outputs(dir: &Path) -> Result<(), Error> {
+    let entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let stale = matches!(
+            name.as_str(),
+            "gauges.csv" | "summary.json" | "particles.pvd" | "failure_neighbourhood.vtp"
+        ) || name.starts_with(".tmp-")
+            || (name.starts_with("particles_") && name.ends_with(".vtp"))
+            || ((name.starts_with("surface_") || name.starts_with("fluid_"))
+                && name.ends_with(".csv"));
+        if stale && entry.path().is_file() {
+            std::fs::remove_file(entry.path()).map_err(|e| Error::io(&entry.path(), e))?;
+        }
+    }
+    Ok(())
 }

@@ -40,6 +40,10 @@ enum Command {
         /// the fragments of `--with`).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         overrides: Vec<String>,
+        /// Replace the run an existing output folder holds (its files are deleted first);
+        /// without it such a folder is refused.
+        #[arg(long)]
+        force: bool,
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
@@ -263,9 +267,41 @@ fn main() -> ExitCode {
             out,
             fragments,
             overrides,
+            force,
             quiet,
-        } => run(&scene, &out, &fragments, overrides, quiet),
+        } => {
+            if let Err(message) = claim_output_folder(&out, force) {
+                eprintln!("error: {message}");
+                return ExitCode::from(2);
+            }
+            run(&scene, &out, &fragments, overrides, quiet)
+        }
     }
+}
+
+/// An output folder that holds another run (its `gauges.csv` or `summary.json`) is refused,
+/// or with `force` emptied of its files, so that a run folder never mixes two runs.
+fn claim_output_folder(out: &Path, force: bool) -> Result<(), String> {
+    let holds_run = ["gauges.csv", "summary.json"]
+        .iter()
+        .any(|f| out.join(f).exists());
+    if !holds_run {
+        return Ok(());
+    }
+    if !force {
+        return Err(format!(
+            "--out {} holds another run (gauges.csv or summary.json): choose another folder, or give --force to replace it",
+            out.display()
+        ));
+    }
+    let entries = std::fs::read_dir(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    for entry in entries.flatten() {
+        let path = entry.path();
+        if path.is_file() {
+            std::fs::remove_file(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        }
+    }
+    Ok(())
 }
 
 /// `ressac run`: the fragments' settings, then the `--set` overrides, over the scene file.

@@ -299,3 +299,44 @@ fn the_command_line_reports_a_bad_scene_with_exit_code_2_and_one_line() {
         "nothing is computed"
     );
 }
+
+#[test]
+fn a_folder_that_holds_another_run_is_refused_unless_forced_and_then_holds_one_run() {
+    let dir = temp_dir("occupied");
+    let out = dir.join("out");
+    let run = |extra: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_ressac"))
+            .arg("run")
+            .arg(scenes().join("dam_break.toml"))
+            .args([
+                "--set",
+                "resolution.spacing=0.0292",
+                "--set",
+                "run.end_time=0.02",
+                "--quiet",
+                "--out",
+            ])
+            .arg(&out)
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    assert_eq!(run(&[]).status.code(), Some(0));
+    // A frame no run of this scene writes, as an older, longer run would have left.
+    let stale = out.join("particles_00099.vtp");
+    std::fs::write(&stale, "old").unwrap();
+    let refused = run(&[]);
+    assert_eq!(refused.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        stderr.contains("holds another run") && stderr.contains("--force"),
+        "{stderr}"
+    );
+    assert!(stale.exists(), "a refused run deletes nothing");
+    assert_eq!(run(&["--force"]).status.code(), Some(0));
+    assert!(
+        !stale.exists(),
+        "the forced run leaves no file of the older run"
+    );
+    assert!(out.join("summary.json").exists());
+}
