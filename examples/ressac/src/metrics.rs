@@ -354,20 +354,32 @@ fn one_sided_distances(from: &[(f64, f64)], to: &[(f64, f64)]) -> Vec<f64> {
         .collect()
 }
 
-/// The `x,y` columns (the first two) of a points file such as `surface_<t>.csv` (none if it
-/// cannot be read).
-pub fn read_points(path: &Path) -> Option<Vec<(f64, f64)>> {
+/// The rows of a CSV file with a header, each cut to its first `columns` cells, keeping the
+/// rows whose first `columns` cells are all numbers (none if the file cannot be read).
+pub fn read_rows(path: &Path, columns: usize) -> Option<Vec<Vec<f64>>> {
     let text = std::fs::read_to_string(path).ok()?;
     Some(
         text.lines()
             .skip(1)
             .filter_map(|l| {
-                let mut f = l.split(',');
-                Some((
-                    f.next()?.trim().parse().ok()?,
-                    f.next()?.trim().parse().ok()?,
-                ))
+                let row: Vec<f64> = l
+                    .split(',')
+                    .take(columns)
+                    .map_while(|v| v.trim().parse().ok())
+                    .collect();
+                (row.len() == columns).then_some(row)
             })
+            .collect(),
+    )
+}
+
+/// The `x,y` columns (the first two) of a points file such as `surface_<t>.csv` (none if it
+/// cannot be read).
+pub fn read_points(path: &Path) -> Option<Vec<(f64, f64)>> {
+    Some(
+        read_rows(path, 2)?
+            .into_iter()
+            .map(|row| (row[0], row[1]))
             .collect(),
     )
 }

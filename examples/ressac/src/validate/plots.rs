@@ -267,7 +267,7 @@ fn particle_pictures(
         .iter()
         .filter(|r| r.spec.method == "sph" && r.spec.level == 2)
     {
-        let Some(particles) = read_columns(&file_at(r, "fluid"), 3) else {
+        let Some(particles) = metrics::read_rows(&file_at(r, "fluid"), 3) else {
             continue;
         };
         let particles: Vec<(f64, f64, f64)> = particles
@@ -283,24 +283,6 @@ fn particle_pictures(
         let _ = writeln!(md, "![{case} particles {} {t:.2}]({file})\n", r.spec.set);
     }
     Ok(())
-}
-
-/// The rows of a CSV file with a header whose first `columns` cells are numbers.
-fn read_columns(path: &Path, columns: usize) -> Option<Vec<Vec<f64>>> {
-    let text = std::fs::read_to_string(path).ok()?;
-    Some(
-        text.lines()
-            .skip(1)
-            .filter_map(|l| {
-                let row: Vec<f64> = l
-                    .split(',')
-                    .take(columns)
-                    .filter_map(|v| v.trim().parse().ok())
-                    .collect();
-                (row.len() == columns).then_some(row)
-            })
-            .collect(),
-    )
 }
 
 /// A colour of the viridis map (five anchors, linear between them) for v in [0, 1].

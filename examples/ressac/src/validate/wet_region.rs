@@ -71,22 +71,16 @@ impl WetMask {
     /// function of the particles, spacing from `summary.json`) or `fraction_<t>.csv` (VOF,
     /// cells with c ≥ 0.5).
     pub fn read(dir: &Path, t: f64, size: [f64; 2]) -> Option<Self> {
-        let rows = |name: String| -> Option<Vec<Vec<f64>>> {
-            let text = std::fs::read_to_string(dir.join(name)).ok()?;
-            Some(
-                text.lines()
-                    .skip(1)
-                    .filter_map(|l| l.split(',').map(|v| v.trim().parse().ok()).collect())
-                    .collect(),
-            )
-        };
+        // fluid_<t>.csv: x, y (and pressure); fraction_<t>.csv: x, y, dx, dy, c.
+        let rows =
+            |name: String, columns: usize| crate::metrics::read_rows(&dir.join(name), columns);
         let mut mask = Self::new(size);
-        if let Some(points) = rows(format!("fluid_{t:.2}.csv")) {
+        if let Some(points) = rows(format!("fluid_{t:.2}.csv"), 2) {
             let summary = crate::read_summary(dir).ok()?;
             let spacing = summary["resolution"]["spacing"].as_f64()?;
             mask.fill_colour(&points, spacing);
         } else {
-            let cells = rows(format!("fraction_{t:.2}.csv"))?;
+            let cells = rows(format!("fraction_{t:.2}.csv"), 5)?;
             for c in cells.iter().filter(|c| c.len() >= 5 && c[4] >= 0.5) {
                 let (hx, hy) = (0.5 * c[2], 0.5 * c[3]);
                 mask.fill(c[0] - hx, c[0] + hx, c[1] - hy, c[1] + hy);
