@@ -220,22 +220,24 @@ fn case_table(md: &mut String, case: &str, runs: &[&RunResult]) {
 
 /// The free-surface distance of every run to the finest VOF run at each profile time.
 fn profile_table(md: &mut String, case: &str, runs: &[&RunResult]) {
-    let times = profile_times(case);
-    let measured = |r: &&&RunResult| {
-        times
-            .iter()
-            .any(|t| r.errors.contains_key(&format!("profile_mean_{t:.2}")))
-    };
-    if !runs.iter().any(|r| measured(&r)) {
+    let has = |r: &RunResult, t: f64| r.errors.contains_key(&format!("profile_mean_{t:.2}"));
+    // The profile times some run reached (quick runs end before the last ones).
+    let times: Vec<f64> = profile_times(case)
+        .iter()
+        .copied()
+        .filter(|&t| runs.iter().any(|r| has(r, t)))
+        .collect();
+    if times.is_empty() {
         return;
     }
+    let measured = |r: &&&RunResult| times.iter().any(|&t| has(r, t));
     let scale = if case == "sloshing" { "depth" } else { "a" };
     let _ = writeln!(
         md,
         "Free-surface distance to the finest VOF run, mean / max, over the {scale}:\n"
     );
     let _ = write!(md, "| method | set | resolution |");
-    for t in times {
+    for t in &times {
         let _ = write!(md, " t = {t:.2} s |");
     }
     let _ = writeln!(md, "\n|---|---|---|{}", "---|".repeat(times.len()));
@@ -245,7 +247,7 @@ fn profile_table(md: &mut String, case: &str, runs: &[&RunResult]) {
             "| {} | {} | {} |",
             r.spec.method, r.spec.set, r.spec.resolution
         );
-        for t in times {
+        for &t in &times {
             let get = |kind: &str| r.errors.get(&format!("profile_{kind}_{t:.2}")).copied();
             let _ = write!(
                 md,
