@@ -241,8 +241,8 @@ fn write_atomically(
     std::fs::rename(&temporary, path).map_err(|e| Error::io(path, e))
 }
 
-/// Deletes the files an earlier SPH run wrote into `dir` (gauges, summary, VTK series,
-/// surfaces, fluid snapshots, failure neighbourhood, temporaries), so that the folder holds
+/// Deletes the files an earlier SPH run wrote into `dir` (gauges and own-interval gauges,
+/// summary, VTK series, surfaces, fluid snapshots, failure neighbourhood, temporaries), so that the folder holds
 /// one run only. Other files are left alone.
 pub fn clear_run_outputs(dir: &Path) -> Result<(), Error> {
     let entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
@@ -253,7 +253,9 @@ pub fn clear_run_outputs(dir: &Path) -> Result<(), Error> {
             "gauges.csv" | "summary.json" | "particles.pvd" | "failure_neighbourhood.vtp"
         ) || name.starts_with(".tmp-")
             || (name.starts_with("particles_") && name.ends_with(".vtp"))
-            || ((name.starts_with("surface_") || name.starts_with("fluid_"))
+            || ((name.starts_with("surface_")
+                || name.starts_with("fluid_")
+                || name.starts_with("gauge_"))
                 && name.ends_with(".csv"));
         if stale && entry.path().is_file() {
             std::fs::remove_file(entry.path()).map_err(|e| Error::io(&entry.path(), e))?;

@@ -6,7 +6,7 @@
 //! folder and call a hook on the [`Summary`] before `summary.json` is written, so a caller
 //! adds what it computes from `gauges.csv` (its `errors`) and the file is written once.
 
-use crate::error::{Error, RunError};
+use crate::error::{Error, RunError, SceneError};
 use crate::gauges::{free_surface, Gauge, GaugeView};
 use crate::output::{write_vtp, RunFolder};
 use crate::parallel::with_busy_workers;
@@ -375,6 +375,8 @@ fn drive<V: Vector>(
         .map(|g| g.column().to_string())
         .collect();
     let mut folder = RunFolder::create(context.out, &columns)?;
+    let mut sampled = SampledGauges::open(&gauges, &columns, scene.run.end_time, folder.dir())?;
+    sampled.sample(&mut gauges, scene, &sim)?;
     let mut schedule = OutputSchedule::new(scene);
     let mut diagnostics = Diagnostics::default();
     // A tank that does not move (or moves by zero) injects no energy.
@@ -401,6 +403,7 @@ fn drive<V: Vector>(
         }
         if last_flush.elapsed() >= GAUGE_FLUSH_INTERVAL {
             folder.flush()?;
+            sampled.flush()?;
             last_flush = Instant::now();
         }
         if stop_requested() {
@@ -415,6 +418,7 @@ fn drive<V: Vector>(
         if let Err(e) = sim.advance(schedule.next_stop()) {
             break Some(e);
         }
+        sampled.sample(&mut gauges, scene, &sim)?;
         progress(Progress {
             time: sim.time,
             end_time: schedule.end,
@@ -423,6 +427,7 @@ fn drive<V: Vector>(
     };
     let wall_time = started.elapsed();
     folder.flush()?;
+    sampled.flush()?;
     if let Some(error) = &failure {
         dump_neighbourhood(&sim, error, folder.dir())?;
     }
@@ -430,6 +435,110 @@ fn drive<V: Vector>(
     complete_summary(&mut summary, folder.dir());
     folder.summary(&summary)?;
     Ok((RunOutcome { summary, failure }, sim))
+}
+
+/// Most samples a gauge's own interval may ask for over a run.
+const MAX_OWN_SAMPLES: f64 = 1e7;
+
+/// The gauges with a sampling interval of their own ([`Gauge::sample_interval`]): each
+/// measured after every step and written to `gauge_<column>.csv` at every multiple of its
+/// interval, linear in time between the steps around it.
+struct SampledGauges {
+    gauges: Vec<SampledGauge>,
+}
+
+struct SampledGauge {
+    index: usize,
+    interval: f64,
+    /// The next multiple of the interval to write.
+    next: u64,
+    /// The previous step's time and value.
+    previous: Option<(f64, Option<f64>)>,
+    path: std::path::PathBuf,
+    file: std::io::BufWriter<std::fs::File>,
+}
+
+impl SampledGauges {
+    fn open<V: Vector>(
+        gauges: &[Box<dyn Gauge<V>>],
+        columns: &[String],
+        end: f64,
+        dir: &Path,
+    ) -> Result<Self, Error> {
+        let mut sampled = Vec::new();
+        for (index, gauge) in gauges.iter().enumerate() {
+            let Some(interval) = gauge.sample_interval() else {
+                continue;
+            };
+            if end / interval > MAX_OWN_SAMPLES {
+                return Err(SceneError::invalid(
+                    format!("gauges.{}.sample_interval", columns[index]),
+                    interval,
+                    format!("asks for more than {MAX_OWN_SAMPLES:e} samples over run.end_time = {end} s"),
+                )
+                .into());
+            }
+            let path = dir.join(format!("gauge_{}.csv", columns[index]));
+            let file = std::fs::File::create(&path).map_err(|e| Error::io(&path, e))?;
+            let mut file = std::io::BufWriter::new(file);
+            use std::io::Write;
+            writeln!(file, "t,{}", columns[index]).map_err(|e| Error::io(&path, e))?;
+            sampled.push(SampledGauge {
+                index,
+                interval,
+                next: 0,
+                previous: None,
+                path,
+                file,
+            });
+        }
+        Ok(Self { gauges: sampled })
+    }
+
+    /// Measures each sampled gauge now and writes the multiples of its interval passed since
+    /// the previous step.
+    fn sample<V: Vector>(
+        &mut self,
+        gauges: &mut [Box<dyn Gauge<V>>],
+        scene: &Scene,
+        sim: &Simulation<V>,
+    ) -> Result<(), Error> {
+        if self.gauges.is_empty() {
+            return Ok(());
+        }
+        use std::io::Write;
+        let force = &*sim.system.force;
+        let kernel = |r: f64| force.kernel_value(r);
+        let view = gauge_view(scene, sim, &kernel);
+        for g in &mut self.gauges {
+            let now = (sim.time, gauges[g.index].measure(&view));
+            let (t0, v0) = g.previous.unwrap_or(now);
+            loop {
+                let t = g.next as f64 * g.interval;
+                if t > now.0 + 1e-12 * now.0.max(1.0) {
+                    break;
+                }
+                let value = match (v0, now.1) {
+                    (Some(a), Some(b)) if now.0 > t0 => Some(a + (b - a) * (t - t0) / (now.0 - t0)),
+                    (_, b) if (now.0 - t).abs() <= 1e-12 * now.0.max(1.0) => b,
+                    _ => None,
+                };
+                let cell = value.map_or(String::new(), |v| format!("{v:.8e}"));
+                writeln!(g.file, "{t:.9},{cell}").map_err(|e| Error::io(&g.path, e))?;
+                g.next += 1;
+            }
+            g.previous = Some(now);
+        }
+        Ok(())
+    }
+
+    fn flush(&mut self) -> Result<(), Error> {
+        use std::io::Write;
+        for g in &mut self.gauges {
+            g.file.flush().map_err(|e| Error::io(&g.path, e))?;
+        }
+        Ok(())
+    }
 }
 
 /// The outputs due at the simulation's current time, and what they write into.

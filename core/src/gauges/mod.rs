@@ -65,6 +65,13 @@ pub trait Gauge<V: Vector>: Send {
     }
     /// Measures; `None` when the quantity does not exist at this time (empty CSV cell).
     fn measure(&mut self, view: &GaugeView<V>) -> Option<f64>;
+    /// A sampling interval of its own, shorter than the gauge rows' (None by default): the
+    /// gauge is then measured after every step and written to `gauge_<name>.csv` at every
+    /// multiple of the interval, interpolated linearly in time between the two steps around
+    /// it (the steps are not cut to land on these times).
+    fn sample_interval(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// A gauge named in a scene file. [`gauge_plugin!`](crate::gauge_plugin) writes it for a

@@ -28,6 +28,11 @@ pub struct PressureProbe {
     /// Width of the sensor face, m (default 0: a point).
     #[serde(default)]
     pub sensor_size: f64,
+    /// Own sampling interval, s (as an experiment's sensor samples, e.g. 5e-5 s for 20 kHz):
+    /// the probe is then also written to `gauge_<name>.csv` at every multiple of it (see
+    /// [`Gauge::sample_interval`]). None: the gauge rows only.
+    #[serde(default)]
+    pub sample_interval: Option<f64>,
 }
 
 /// Sample points per tangential axis of a sensor face.
@@ -84,7 +89,19 @@ impl<V: Vector> Gauge<V> for PressureProbe {
                 "must be zero (a point) or a positive width in m",
             ));
         }
+        if let Some(interval) = self.sample_interval {
+            if !(interval.is_finite() && interval > 0.0) {
+                return Err(SceneError::invalid(
+                    format!("gauges.{}.sample_interval", self.name),
+                    interval,
+                    "must be a positive time in s",
+                ));
+            }
+        }
         Ok(())
+    }
+    fn sample_interval(&self) -> Option<f64> {
+        self.sample_interval
     }
     fn measure(&mut self, view: &GaugeView<V>) -> Option<f64> {
         let centre = V::from_slice(&self.position) + view.tank_displacement;

@@ -7,6 +7,7 @@ mod common;
 use common::*;
 use ressac_core::run::{run_built, run_scene, run_scene_with_summary_hook};
 use ressac_core::summary::{RunStatus, Summary};
+use ressac_examples::metrics::GaugeTable;
 use ressac_examples::{load_scene, run_file};
 
 fn coarse_dam_break() -> ressac_core::Scene {
@@ -84,4 +85,37 @@ fn the_command_lines_front_errors_are_in_the_summary_it_writes() {
     assert_eq!(returned["errors"]["front_stations"], 14);
     assert_eq!(written["errors"]["front_stations"], 14);
     assert!(written["errors"]["front_rms_raw"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn a_probe_with_its_own_interval_writes_every_sample_and_agrees_with_the_gauge_rows() {
+    ressac_examples::link_plugins();
+    let text = still_water_2d(0.008, 0.1, "DynamicBoundary").replacen(
+        "position = [0.2, 0.0]",
+        "position = [0.2, 0.0]\nsample_interval = 0.001",
+        1,
+    );
+    assert!(text.contains("sample_interval"));
+    let scene = ressac_core::Scene::from_toml(&text, &[]).unwrap();
+    let dir = temp_dir("own-interval");
+    let outcome = run_scene(&scene, &dir, &mut |_| {}).unwrap();
+    assert!(outcome.failure.is_none());
+    let own = GaugeTable::read(&dir.join("gauge_p_floor.csv")).unwrap();
+    let samples = own.series("p_floor");
+    // 0, 0.001, ..., 0.1 s: every sample, none missing.
+    assert_eq!(samples.len(), 101);
+    for (k, (t, _)) in samples.iter().enumerate() {
+        assert!((t - k as f64 * 0.001).abs() < 1e-9, "sample {k} at {t}");
+    }
+    // The steps land on the gauge rows, so there the two files hold the same measurement.
+    let rows = gauges(&dir).series("p_floor");
+    assert_eq!(rows.len(), 11);
+    for (t, p) in rows {
+        let k = (t / 0.001).round() as usize;
+        let (_, q) = samples[k];
+        assert!(
+            (p - q).abs() <= 1e-6 * p.abs().max(1.0),
+            "t = {t}: {p} against {q}"
+        );
+    }
 }
