@@ -12,6 +12,7 @@
 //!   plateau, the mean over [`PLATEAU`] (the robust part of one impact event out of 100).
 
 use crate::metrics::{rms_difference, GaugeTable};
+use std::collections::BTreeMap;
 
 /// The experiment's water levels, as stored in `data/` with their source line.
 pub const WATER_LEVELS_CSV: &str = include_str!("../../data/lobovsky2014_H300_water_levels.csv");
@@ -158,8 +159,21 @@ fn share_inside(run: &[(f64, f64)], series: &[Vec<(f64, f64)>]) -> f64 {
 }
 
 /// The comparison of a run's `gauges.csv` (columns H1–H4, P1–P4) with the experiment; the
-/// run's density is ρ (kg/m³).
-pub fn compare(run: &GaugeTable, density: f64) -> LobovskyErrors {
+/// run's density is ρ (kg/m³). A sensor's series in `sampled` (its own-interval file
+/// `gauge_<P>.csv`, finer than the gauge rows) replaces its `gauges.csv` column.
+pub fn compare(
+    run: &GaugeTable,
+    sampled: &BTreeMap<String, Vec<(f64, f64)>>,
+    density: f64,
+) -> LobovskyErrors {
+    let time_scale = (9.81 / DEPTH).sqrt();
+    let sensor_series = |sensor: &str, scale: f64| match sampled.get(sensor) {
+        Some(series) => series
+            .iter()
+            .map(|&(t, v)| (t * time_scale, v * scale))
+            .collect(),
+        None => scaled(run, sensor, scale),
+    };
     let levels_data = data_table(WATER_LEVELS_CSV);
     let levels = LEVEL_SERIES
         .iter()
@@ -187,13 +201,13 @@ pub fn compare(run: &GaugeTable, density: f64) -> LobovskyErrors {
         |series: &[(f64, f64)]| series.iter().find(|p| p.1 >= IMPACT_THRESHOLD).map(|p| p.0);
     let measured_p1 = pressure_data.series(PRESSURE_SERIES[0].1);
     let impact_time = (
-        first_at(&scaled(run, "P1", pressure_scale)),
+        first_at(&sensor_series("P1", pressure_scale)),
         first_at(&measured_p1).unwrap_or(f64::NAN),
     );
     let sensors = PRESSURE_SERIES
         .iter()
         .map(|(sensor, column)| {
-            let simulated = scaled(run, sensor, pressure_scale);
+            let simulated = sensor_series(sensor, pressure_scale);
             let measured = pressure_data.series(column);
             SensorComparison {
                 sensor: sensor.to_string(),
@@ -214,6 +228,17 @@ pub fn compare(run: &GaugeTable, density: f64) -> LobovskyErrors {
         impact_time,
         sensors,
     }
+}
+
+/// The own-interval series `gauge_<P>.csv` of the pressure sensors found in a run folder.
+pub fn sampled_sensors(dir: &std::path::Path) -> BTreeMap<String, Vec<(f64, f64)>> {
+    PRESSURE_SERIES
+        .iter()
+        .filter_map(|(sensor, _)| {
+            let table = GaugeTable::read(&dir.join(format!("gauge_{sensor}.csv"))).ok()?;
+            Some((sensor.to_string(), table.series(sensor)))
+        })
+        .collect()
 }
 
 /// The comparison as a markdown section.
@@ -281,7 +306,7 @@ mod tests {
                 p(5)
             );
         }
-        let errors = compare(&GaugeTable::parse(&text), 1000.0);
+        let errors = compare(&GaugeTable::parse(&text), &BTreeMap::new(), 1000.0);
         let (simulated, measured) = errors.impact_time;
         assert!((simulated.unwrap() - measured).abs() < 1e-9);
         assert!((measured - 2.445).abs() < 0.01, "{measured}");

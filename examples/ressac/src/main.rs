@@ -199,7 +199,8 @@ fn main() -> ExitCode {
             for dir in runs {
                 match ressac_examples::metrics::GaugeTable::read(&dir.join("gauges.csv")) {
                     Ok(table) => {
-                        let errors = ressac_examples::lobovsky::compare(&table, 1000.0);
+                        let sampled = ressac_examples::lobovsky::sampled_sensors(&dir);
+                        let errors = ressac_examples::lobovsky::compare(&table, &sampled, 1000.0);
                         println!(
                             "{}",
                             ressac_examples::lobovsky::markdown(
