@@ -61,6 +61,27 @@ pub struct RunError {
     pub reason: String,
 }
 
+impl RunError {
+    /// The [`RunError::quantity`] of a run that stopped because it was asked to.
+    pub const INTERRUPTED: &'static str = "interrupted";
+
+    /// The stop of a run asked to stop (SIGINT or SIGTERM) at `step`, `time`.
+    pub fn interrupted(step: u64, time: f64) -> Self {
+        Self {
+            step,
+            time,
+            particle: "-".into(),
+            quantity: Self::INTERRUPTED.into(),
+            reason: "the run was interrupted (SIGINT or SIGTERM); gauges.csv and summary.json hold it up to here".into(),
+        }
+    }
+
+    /// Whether the run stopped because it was asked to, not on a diagnosis.
+    pub fn is_interrupted(&self) -> bool {
+        self.quantity == Self::INTERRUPTED
+    }
+}
+
 /// Any error of Ressac.
 #[derive(Debug, Error)]
 pub enum Error {

@@ -15,6 +15,7 @@ use crate::simulation::Simulation;
 use crate::summary::Summary;
 use crate::vector::Vector;
 use std::any::Any;
+use std::io::Write;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
@@ -176,9 +177,6 @@ fn build_gauges<V: Vector>(scene: &Scene) -> Vec<Box<dyn Gauge<V>>> {
 /// Set when the process is asked to stop (see [`request_stop`]).
 static STOP_REQUESTED: AtomicBool = AtomicBool::new(false);
 
-/// The [`RunError::quantity`] of a run that stopped because it was asked to.
-pub const INTERRUPTED: &str = "interrupted";
-
 /// Asks every run of the process to stop at its next step (for a SIGINT or SIGTERM handler):
 /// the run writes the gauges so far and its `summary.json` with the status "interrupted".
 pub fn request_stop() {
@@ -200,6 +198,9 @@ pub(crate) struct Diagnostics {
     pub(crate) max_density_variation: f64,
     /// (t, the bulk |ρ/ρ0 − 1| of [`bulk_variation`]) at every gauge sample, in time order.
     pub(crate) density_variation_samples: Vec<(f64, f64)>,
+    /// Every fluid particle's |ρ/ρ0 − 1| of the current sample (a buffer kept between
+    /// samples).
+    variations: Vec<f64>,
     pub(crate) max_outside_tank: usize,
     pub(crate) initial_mass: f64,
     pub(crate) final_mass: f64,
@@ -255,7 +256,8 @@ fn sample_diagnostics<V: Vector>(view: &GaugeView<V>, diagnostics: &mut Diagnost
     let rho0 = view.reference_density;
     let size = view.tank_size;
     let mut variation: f64 = 0.0;
-    let mut variations = Vec::with_capacity(p.fluid_count);
+    let mut variations = std::mem::take(&mut diagnostics.variations);
+    variations.clear();
     let mut outside = 0;
     let slack = 0.5 * view.spacing;
     // Mechanical energy Σ ½ m v² − m g·x (laboratory frame) and mass, in the same pass.
@@ -287,6 +289,7 @@ fn sample_diagnostics<V: Vector>(view: &GaugeView<V>, diagnostics: &mut Diagnost
     diagnostics
         .density_variation_samples
         .push((view.time, bulk_variation(&mut variations)));
+    diagnostics.variations = variations;
     diagnostics.max_outside_tank = diagnostics.max_outside_tank.max(outside);
     diagnostics.final_mass = mass;
 }
@@ -407,13 +410,7 @@ fn drive<V: Vector>(
             last_flush = Instant::now();
         }
         if stop_requested() {
-            break Some(RunError {
-                step: sim.step,
-                time: sim.time,
-                particle: "-".into(),
-                quantity: INTERRUPTED.into(),
-                reason: "the run was interrupted (SIGINT or SIGTERM); gauges.csv and summary.json hold it up to here".into(),
-            });
+            break Some(RunError::interrupted(sim.step, sim.time));
         }
         if let Err(e) = sim.advance(schedule.next_stop()) {
             break Some(e);
@@ -481,7 +478,6 @@ impl SampledGauges {
             let path = dir.join(format!("gauge_{}.csv", columns[index]));
             let file = std::fs::File::create(&path).map_err(|e| Error::io(&path, e))?;
             let mut file = std::io::BufWriter::new(file);
-            use std::io::Write;
             writeln!(file, "t,{}", columns[index]).map_err(|e| Error::io(&path, e))?;
             sampled.push(SampledGauge {
                 index,
@@ -506,7 +502,6 @@ impl SampledGauges {
         if self.gauges.is_empty() {
             return Ok(());
         }
-        use std::io::Write;
         let force = &*sim.system.force;
         let kernel = |r: f64| force.kernel_value(r);
         let view = gauge_view(scene, sim, &kernel);
@@ -533,7 +528,6 @@ impl SampledGauges {
     }
 
     fn flush(&mut self) -> Result<(), Error> {
-        use std::io::Write;
         for g in &mut self.gauges {
             g.file.flush().map_err(|e| Error::io(&g.path, e))?;
         }

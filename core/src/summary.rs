@@ -122,7 +122,7 @@ impl Summary {
             method: "sph".into(),
             dimension: scene.dimension,
             status: match failure {
-                Some(e) if e.quantity == crate::run::INTERRUPTED => RunStatus::Interrupted,
+                Some(e) if e.is_interrupted() => RunStatus::Interrupted,
                 Some(_) => RunStatus::Stopped,
                 None => RunStatus::Completed,
             },

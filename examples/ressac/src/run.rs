@@ -80,7 +80,7 @@ fn run_sph(
         return Err(e);
     }
     if let Some(failure) = outcome.failure {
-        if failure.quantity == ressac_core::run::INTERRUPTED {
+        if failure.is_interrupted() {
             return Err(CliError::Interrupted(failure.to_string()));
         }
         return Err(CliError::Stopped(failure.to_string()));
@@ -223,11 +223,11 @@ fn folder_is_whole(dir: &Path) -> bool {
     let Ok(gauges) = std::fs::read_to_string(dir.join("gauges.csv")) else {
         return false;
     };
-    let mut lines = gauges.lines();
-    let (Some(header), Some(last)) = (lines.next(), gauges.lines().last()) else {
+    let lines: Vec<&str> = gauges.lines().collect();
+    let (Some(header), Some(last)) = (lines.first(), lines.last()) else {
         return false;
     };
     gauges.ends_with('\n')
-        && gauges.lines().count() >= 2
+        && lines.len() >= 2
         && last.split(',').count() == header.split(',').count()
 }

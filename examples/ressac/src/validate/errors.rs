@@ -54,11 +54,7 @@ struct VofReference {
 pub fn compute(results: &mut [RunResult]) {
     let mut references = HashMap::new();
     for case in ["sloshing", "obstacle", "dam_break"] {
-        if let Some(r) = results
-            .iter()
-            .filter(|r| r.spec.case == case && r.spec.method == "vof" && r.failure.is_none())
-            .max_by_key(|r| r.spec.level)
-        {
+        if let Some(r) = super::finest_vof(results.iter().filter(|r| r.spec.case == case)) {
             let reference = VofReference {
                 gauges: r.gauges(),
                 dir: r.dir.clone(),

@@ -132,6 +132,17 @@ impl MatrixSizes {
     }
 }
 
+/// The finest completed VOF run among `runs` (the reference of a case's errors and
+/// pictures), if any.
+pub fn finest_vof<'a, R: std::borrow::Borrow<RunResult> + 'a>(
+    runs: impl IntoIterator<Item = &'a R>,
+) -> Option<&'a RunResult> {
+    runs.into_iter()
+        .map(|r| r.borrow())
+        .filter(|r| r.spec.method == "vof" && r.failure.is_none())
+        .max_by_key(|r| r.spec.level)
+}
+
 /// The run matrix of a mode: per case, each SPH set at each resolution, then VOF.
 pub fn matrix(mode: Mode) -> Vec<RunSpec> {
     let a = COLUMN_WIDTH;

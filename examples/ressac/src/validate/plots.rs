@@ -251,10 +251,7 @@ fn particle_pictures(
     runs: &[&RunResult],
 ) -> Result<(), CliError> {
     let file_at = |r: &RunResult, stem: &str| r.dir.join(format!("{stem}_{t:.2}.csv"));
-    let contour = runs
-        .iter()
-        .filter(|r| r.spec.method == "vof" && r.failure.is_none())
-        .max_by_key(|r| r.spec.level)
+    let contour = super::finest_vof(runs.iter().copied())
         .and_then(|r| metrics::read_points(&file_at(r, "surface")))
         .unwrap_or_default();
     let depth = if case == "sloshing" {
