@@ -39,8 +39,63 @@ impl SceneError {
     ) -> Self {
         SceneError::InvalidValue {
             field: field.into(),
-            value: value.to_string(),
+            value: compact_numbers(&value.to_string()),
             reason: reason.into(),
+        }
+    }
+}
+
+/// `text` with every long number in it written to 3 significant digits (`1e300` rather than
+/// its 301 digits, `0.00733` rather than `0.007333333333`); short numbers stay as written.
+pub fn compact_numbers(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut token = String::new();
+    let flush = |token: &mut String, out: &mut String| {
+        match token.parse::<f64>() {
+            Ok(x) if x.is_finite() && token.len() > 7 => out.push_str(&significant_digits(x, 3)),
+            _ => out.push_str(token),
+        }
+        token.clear();
+    };
+    for c in text.chars() {
+        if c.is_ascii_alphanumeric() || matches!(c, '.' | '+' | '-' | '_') {
+            token.push(c);
+        } else {
+            flush(&mut token, &mut out);
+            out.push(c);
+        }
+    }
+    flush(&mut token, &mut out);
+    if out.chars().count() > 200 {
+        let cut: String = out.chars().take(200).collect();
+        return format!("{cut}…");
+    }
+    out
+}
+
+/// `x` to `digits` significant digits, in plain notation between 1e-4 and 1e6 and in
+/// scientific notation outside.
+pub fn significant_digits(x: f64, digits: usize) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return x.to_string();
+    }
+    let exponent = x.abs().log10().floor() as i32;
+    if (-4..6).contains(&exponent) {
+        let decimals = (digits as i32 - 1 - exponent).max(0) as usize;
+        let text = format!("{x:.decimals$}");
+        if text.contains('.') {
+            text.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            text
+        }
+    } else {
+        let text = format!("{x:.prec$e}", prec = digits.saturating_sub(1));
+        match text.split_once('e') {
+            Some((mantissa, exp)) if mantissa.contains('.') => format!(
+                "{}e{exp}",
+                mantissa.trim_end_matches('0').trim_end_matches('.')
+            ),
+            _ => text,
         }
     }
 }
@@ -149,5 +204,30 @@ pub fn check_non_negative(field: &str, v: f64) -> Result<(), SceneError> {
         Ok(())
     } else {
         Err(SceneError::invalid(field, v, "must be zero or positive"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn long_numbers_in_messages_have_three_significant_digits() {
+        assert_eq!(compact_numbers(&1e300_f64.to_string()), "1e300");
+        assert_eq!(compact_numbers("0.007333333333"), "0.00733");
+        assert_eq!(
+            compact_numbers("[0.0, 4611686018427387904]"),
+            "[0.0, 4.61e18]"
+        );
+        assert_eq!(
+            compact_numbers("min [0.0, 1.61] max [1.25, 0.6]"),
+            "min [0.0, 1.61] max [1.25, 0.6]"
+        );
+        assert_eq!(compact_numbers("gauge_2"), "gauge_2");
+        assert_eq!(significant_digits(123456.7, 3), "123457");
+        assert_eq!(significant_digits(1234567.0, 3), "1.23e6");
+        assert_eq!(significant_digits(-0.000123456, 3), "-0.000123");
+        let message = SceneError::invalid("run.end_time", 1e300, "too long").to_string();
+        assert!(message.len() < 60, "{message}");
     }
 }

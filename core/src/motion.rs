@@ -22,6 +22,12 @@ pub trait Motion: MotionClone + Debug + Send + Sync {
     fn velocity_jumps(&self) -> Vec<VelocityJump> {
         Vec::new()
     }
+    /// Checks the motion's parameters for a scene of dimension `dimension`, before any
+    /// computation (the error names the field, `tank.motion.<field>`). Ressac also checks
+    /// that X, X' and X'' stay finite over the run.
+    fn validate(&self, _dimension: usize) -> Result<(), crate::SceneError> {
+        Ok(())
+    }
 }
 
 /// A jump of a motion's velocity X' at `time`: `jump` = X'(t⁺) − X'(t⁻), m/s.

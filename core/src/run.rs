@@ -6,7 +6,7 @@
 //! folder and call a hook on the [`Summary`] before `summary.json` is written, so a caller
 //! adds what it computes from `gauges.csv` (its `errors`) and the file is written once.
 
-use crate::error::{Error, RunError, SceneError};
+use crate::error::{Error, RunError};
 use crate::gauges::{free_surface, Gauge, GaugeView};
 use crate::output::{write_vtp, RunFolder};
 use crate::parallel::with_busy_workers;
@@ -378,7 +378,7 @@ fn drive<V: Vector>(
         .map(|g| g.column().to_string())
         .collect();
     let mut folder = RunFolder::create(context.out, &columns)?;
-    let mut sampled = SampledGauges::open(&gauges, &columns, scene.run.end_time, folder.dir())?;
+    let mut sampled = SampledGauges::open(&gauges, &columns, folder.dir())?;
     sampled.sample(&mut gauges, scene, &sim)?;
     let mut schedule = OutputSchedule::new(scene);
     let mut diagnostics = Diagnostics::default();
@@ -412,8 +412,14 @@ fn drive<V: Vector>(
         if stop_requested() {
             break Some(RunError::interrupted(sim.step, sim.time));
         }
-        if let Err(e) = sim.advance(schedule.next_stop()) {
-            break Some(e);
+        let time_before = sim.time;
+        let dt = match sim.advance(schedule.next_stop()) {
+            Ok(dt) => dt,
+            Err(e) => break Some(e),
+        };
+        if let Some(stall) = progress_check(&sim, time_before, dt, schedule.end, started.elapsed())
+        {
+            break Some(stall);
         }
         sampled.sample(&mut gauges, scene, &sim)?;
         progress(Progress {
@@ -434,8 +440,49 @@ fn drive<V: Vector>(
     Ok((RunOutcome { summary, failure }, sim))
 }
 
-/// Most samples a gauge's own interval may ask for over a run.
-const MAX_OWN_SAMPLES: f64 = 1e7;
+/// Wall time after which [`progress_check`] judges a run's pace.
+const PACE_GRACE: Duration = Duration::from_secs(60);
+
+/// Longest projected wall time of a run, s: 30 days.
+const LONGEST_PROJECTED_WALL_TIME: f64 = 30.0 * 86_400.0;
+
+/// The progress check: a step that leaves the time where it was (dt below the resolution of
+/// t) can never reach the end, and a run whose pace, after [`PACE_GRACE`], projects more than
+/// [`LONGEST_PROJECTED_WALL_TIME`] in all is stopped with the pace it keeps.
+fn progress_check<V: Vector>(
+    sim: &Simulation<V>,
+    time_before: f64,
+    dt: f64,
+    end: f64,
+    elapsed: Duration,
+) -> Option<RunError> {
+    let stall = |reason: String| RunError {
+        step: sim.step,
+        time: sim.time,
+        particle: "-".into(),
+        quantity: "progress".into(),
+        reason,
+    };
+    if sim.time <= time_before {
+        return Some(stall(format!(
+            "the step did not advance the time (dt = {:.3e} s is below the resolution of t = {} s): the run cannot reach run.end_time",
+            dt, sim.time
+        )));
+    }
+    let wall = elapsed.as_secs_f64();
+    if elapsed >= PACE_GRACE && sim.time > 0.0 {
+        let projected = wall * end / sim.time;
+        if projected > LONGEST_PROJECTED_WALL_TIME {
+            return Some(stall(format!(
+                "at its pace ({:.3e} simulated s per wall-clock s, dt = {:.3e} s) the run would take {:.0} days to reach run.end_time = {end} s; shorten it or coarsen the spacing",
+                sim.time / wall,
+                dt,
+                projected / 86_400.0
+            )));
+        }
+    }
+    None
+}
 
 /// The gauges with a sampling interval of their own ([`Gauge::sample_interval`]): each
 /// measured after every step and written to `gauge_<column>.csv` at every multiple of its
@@ -459,7 +506,6 @@ impl SampledGauges {
     fn open<V: Vector>(
         gauges: &[Box<dyn Gauge<V>>],
         columns: &[String],
-        end: f64,
         dir: &Path,
     ) -> Result<Self, Error> {
         let mut sampled = Vec::new();
@@ -467,14 +513,6 @@ impl SampledGauges {
             let Some(interval) = gauge.sample_interval() else {
                 continue;
             };
-            if end / interval > MAX_OWN_SAMPLES {
-                return Err(SceneError::invalid(
-                    format!("gauges.{}.sample_interval", columns[index]),
-                    interval,
-                    format!("asks for more than {MAX_OWN_SAMPLES:e} samples over run.end_time = {end} s"),
-                )
-                .into());
-            }
             let path = dir.join(format!("gauge_{}.csv", columns[index]));
             let file = std::fs::File::create(&path).map_err(|e| Error::io(&path, e))?;
             let mut file = std::io::BufWriter::new(file);

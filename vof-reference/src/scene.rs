@@ -309,6 +309,12 @@ fn d_return_depth() -> f64 {
 }
 
 fn invalid(field: &str, value: impl std::fmt::Display, why: &str) -> VofError {
+    let value = value.to_string();
+    // A long number (1e300 has 301 digits) to 3 significant digits.
+    let value = match value.parse::<f64>() {
+        Ok(x) if value.len() > 7 => format!("{x:.2e}"),
+        _ => value,
+    };
     VofError::Invalid(format!("{field} = {value}: {why}"))
 }
 
@@ -377,7 +383,42 @@ impl VofScene {
         if !(self.k_gamma.is_finite() && self.k_gamma >= 0.0) {
             return Err(invalid("k_gamma", self.k_gamma, "must be finite and >= 0"));
         }
+        if self.courant < 0.01 {
+            return Err(invalid(
+                "courant",
+                self.courant,
+                "must be at least 0.01 (below, a run takes a hundred times the steps it needs)",
+            ));
+        }
+        // Most steps and output rows a run may plan: beyond, it would seem to hang.
+        const MOST_STEPS: f64 = 1e8;
+        const MOST_ROWS: f64 = 1e7;
+        const MOST_FRAMES: f64 = 1e5;
+        if self.end_time / self.dt_max > MOST_STEPS {
+            return Err(invalid(
+                "dt_max",
+                self.dt_max,
+                &format!(
+                    "end_time / dt_max = {:.3e} steps at least, more than {MOST_STEPS:e}",
+                    self.end_time / self.dt_max
+                ),
+            ));
+        }
         check_pos("gauge_interval", self.gauge_interval)?;
+        if self.end_time / self.gauge_interval > MOST_ROWS {
+            return Err(invalid(
+                "gauge_interval",
+                self.gauge_interval,
+                &format!("would write more than {MOST_ROWS:e} gauge rows over end_time"),
+            ));
+        }
+        if self.vtk_interval > 0.0 && self.end_time / self.vtk_interval > MOST_FRAMES {
+            return Err(invalid(
+                "vtk_interval",
+                self.vtk_interval,
+                &format!("would write more than {MOST_FRAMES:e} VTK files over end_time"),
+            ));
+        }
         check_pos("return_depth", self.return_depth)?;
         if !(self.vtk_interval.is_finite() && self.vtk_interval >= 0.0) {
             return Err(invalid(
@@ -403,11 +444,11 @@ impl VofScene {
         )?;
         check_pos("fluids.air_density", f.air_density)?;
         check_pos("fluids.air_dynamic_viscosity", f.air_dynamic_viscosity)?;
-        if !(f.gravity.is_finite() && f.gravity >= 0.0) {
+        if !(f.gravity.is_finite() && (0.0..=1000.0).contains(&f.gravity)) {
             return Err(invalid(
                 "fluids.gravity",
                 f.gravity,
-                "must be finite and >= 0",
+                "must be between 0 and 1000 m/s²",
             ));
         }
         if self.water.is_empty() {

@@ -1,6 +1,8 @@
 //! The sum-of-sines motion law (the sloshing law of case 1 is two terms).
 
+use ressac_core::error::check_non_negative;
 use ressac_core::motion::{Motion, VelocityJump};
+use ressac_core::SceneError;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -79,6 +81,27 @@ impl SumOfSines {
 
 #[typetag::serde(name = "SumOfSines")]
 impl Motion for SumOfSines {
+    fn validate(&self, dimension: usize) -> Result<(), SceneError> {
+        if self.axis >= dimension {
+            return Err(SceneError::invalid(
+                "tank.motion.axis",
+                self.axis,
+                format!("must be an axis of the scene, 0 to {}", dimension - 1),
+            ));
+        }
+        check_non_negative("tank.motion.start", self.start)?;
+        if self.end <= self.start || !self.end.is_finite() {
+            return Err(SceneError::invalid(
+                "tank.motion.end",
+                self.end,
+                format!("must come after tank.motion.start = {} s", self.start),
+            ));
+        }
+        for (k, term) in self.terms.iter().enumerate() {
+            check_non_negative(&format!("tank.motion.terms[{k}].frequency"), term.frequency)?;
+        }
+        Ok(())
+    }
     fn displacement(&self, t: f64) -> [f64; 3] {
         self.along(self.sum(t, 0))
     }

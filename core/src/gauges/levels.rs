@@ -1,7 +1,7 @@
 //! Gauges of the free surface's position: water heights, surge and return fronts, roof
 //! contact.
 
-use super::{finite, Gauge, GaugeView};
+use super::{Gauge, GaugeContext, GaugeView};
 use crate::error::SceneError;
 use crate::vector::Vector;
 use serde::{Deserialize, Serialize};
@@ -19,8 +19,8 @@ pub struct SurfaceHeight {
 }
 
 impl<V: Vector> Gauge<V> for SurfaceHeight {
-    fn validate(&self, _dimension: usize) -> Result<(), SceneError> {
-        finite(&self.name, "x", self.x)
+    fn validate(&self, scene: &GaugeContext) -> Result<(), SceneError> {
+        scene.inside_tank("x", 0, self.x)
     }
     fn measure(&mut self, view: &GaugeView<V>) -> Option<f64> {
         let dx = view.spacing;
@@ -53,9 +53,9 @@ pub struct SurgeFront {
 }
 
 impl<V: Vector> Gauge<V> for SurgeFront {
-    fn validate(&self, _dimension: usize) -> Result<(), SceneError> {
-        finite(&self.name, "max_height", self.max_height)?;
-        finite(&self.name, "stop_at", self.stop_at)
+    fn validate(&self, scene: &GaugeContext) -> Result<(), SceneError> {
+        scene.positive("max_height", self.max_height)?;
+        scene.inside_tank("stop_at", 0, self.stop_at)
     }
     fn measure(&mut self, view: &GaugeView<V>) -> Option<f64> {
         if self.arrived {
@@ -100,10 +100,10 @@ pub struct ReturnFront {
 }
 
 impl<V: Vector> Gauge<V> for ReturnFront {
-    fn validate(&self, _dimension: usize) -> Result<(), SceneError> {
-        finite(&self.name, "trigger_x", self.trigger_x)?;
-        finite(&self.name, "min_speed", self.min_speed)?;
-        finite(&self.name, "min_height", self.min_height)
+    fn validate(&self, scene: &GaugeContext) -> Result<(), SceneError> {
+        scene.inside_tank("trigger_x", 0, self.trigger_x)?;
+        crate::error::check_non_negative(&scene.field("min_speed"), self.min_speed)?;
+        scene.inside_tank("min_height", scene.dimension - 1, self.min_height)
     }
     fn measure(&mut self, view: &GaugeView<V>) -> Option<f64> {
         let dx = view.spacing;
@@ -142,12 +142,12 @@ fn default_roof_gap() -> f64 {
     1.5
 }
 impl<V: Vector> Gauge<V> for RoofContact {
-    fn validate(&self, _dimension: usize) -> Result<(), SceneError> {
+    fn validate(&self, scene: &GaugeContext) -> Result<(), SceneError> {
         if self.gap.is_finite() && self.gap > 0.0 {
             Ok(())
         } else {
             Err(SceneError::invalid(
-                format!("gauges.{}.gap", self.name),
+                scene.field("gap"),
                 self.gap,
                 "must be positive",
             ))
@@ -189,11 +189,11 @@ fn default_max_gap() -> f64 {
 }
 
 impl<V: Vector> Gauge<V> for WaterLevel {
-    fn validate(&self, _dimension: usize) -> Result<(), SceneError> {
-        finite(&self.name, "x", self.x)?;
+    fn validate(&self, scene: &GaugeContext) -> Result<(), SceneError> {
+        scene.inside_tank("x", 0, self.x)?;
         if !(self.max_gap.is_finite() && self.max_gap >= 1.0) {
             return Err(SceneError::invalid(
-                format!("gauges.{}.max_gap", self.name),
+                scene.field("max_gap"),
                 self.max_gap,
                 "must be at least 1 particle spacing",
             ));

@@ -56,11 +56,66 @@ impl<V: Vector> GaugeView<'_, V> {
     }
 }
 
+/// What a gauge's parameters are checked against: its place in the scene's `gauges` array,
+/// the dimension, the tank and the particle spacing.
+#[derive(Clone, Copy, Debug)]
+pub struct GaugeContext<'a> {
+    /// Index of the gauge in `gauges`.
+    pub index: usize,
+    /// Space dimension.
+    pub dimension: usize,
+    /// Tank inner size, m.
+    pub tank_size: &'a [f64],
+    /// Particle spacing, m.
+    pub spacing: f64,
+}
+
+impl GaugeContext<'_> {
+    /// The dotted path of the gauge's field `name` (`gauges[2].x`).
+    pub fn field(&self, name: &str) -> String {
+        format!("gauges[{}].{name}", self.index)
+    }
+
+    /// `Ok` for a finite `value` of field `name`.
+    pub fn finite(&self, name: &str, value: f64) -> Result<(), SceneError> {
+        if value.is_finite() {
+            Ok(())
+        } else {
+            Err(SceneError::invalid(
+                self.field(name),
+                value,
+                "must be a finite number",
+            ))
+        }
+    }
+
+    /// `Ok` for a finite coordinate `value` of field `name` along `axis` inside the tank
+    /// (walls included): a gauge outside it would measure nothing.
+    pub fn inside_tank(&self, name: &str, axis: usize, value: f64) -> Result<(), SceneError> {
+        self.finite(name, value)?;
+        let size = self.tank_size[axis];
+        let tolerance = 1e-9 * size;
+        if value < -tolerance || value > size + tolerance {
+            return Err(SceneError::invalid(
+                self.field(name),
+                value,
+                format!("lies outside the tank (0 to {size} m along axis {axis})"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// `Ok` for a positive finite `value` of field `name`.
+    pub fn positive(&self, name: &str, value: f64) -> Result<(), SceneError> {
+        crate::error::check_positive(&self.field(name), value)
+    }
+}
+
 /// A gauge at run time.
 pub trait Gauge<V: Vector>: Send {
-    /// Checks the gauge's parameters against the scene's dimension, before any computation
-    /// (the error names the field).
-    fn validate(&self, _dimension: usize) -> Result<(), SceneError> {
+    /// Checks the gauge's parameters against the scene, before any computation (the error
+    /// names the field with [`GaugeContext::field`]).
+    fn validate(&self, _scene: &GaugeContext) -> Result<(), SceneError> {
         Ok(())
     }
     /// Measures; `None` when the quantity does not exist at this time (empty CSV cell).
@@ -80,27 +135,14 @@ pub trait Gauge<V: Vector>: Send {
 pub trait GaugePlugin: Debug + Send + Sync {
     /// Column name in `gauges.csv`.
     fn column(&self) -> &str;
-    /// Checks the gauge's parameters against the dimension.
-    fn validate(&self, _dimension: usize) -> Result<(), SceneError> {
+    /// Checks the gauge's parameters against the scene.
+    fn validate(&self, _scene: &GaugeContext) -> Result<(), SceneError> {
         Ok(())
     }
     /// The 2D gauge.
     fn build_2d(&self) -> Box<dyn Gauge<DVec2>>;
     /// The 3D gauge.
     fn build_3d(&self) -> Box<dyn Gauge<DVec3>>;
-}
-
-/// `Ok` for a finite value, otherwise an error naming `gauges.<gauge>.<field>`.
-pub(crate) fn finite(gauge: &str, field: &str, value: f64) -> Result<(), SceneError> {
-    if value.is_finite() {
-        Ok(())
-    } else {
-        Err(SceneError::invalid(
-            format!("gauges.{gauge}.{field}"),
-            value,
-            "must be a finite number",
-        ))
-    }
 }
 
 /// Registers a [`Gauge`] type under a scene name, in 2D and 3D: `gauge_plugin!(MyGauge,
@@ -115,8 +157,11 @@ macro_rules! gauge_plugin {
             fn column(&self) -> &str {
                 &self.name
             }
-            fn validate(&self, dimension: usize) -> Result<(), $crate::SceneError> {
-                <Self as $crate::gauges::Gauge<$crate::DVec2>>::validate(self, dimension)
+            fn validate(
+                &self,
+                scene: &$crate::gauges::GaugeContext,
+            ) -> Result<(), $crate::SceneError> {
+                <Self as $crate::gauges::Gauge<$crate::DVec2>>::validate(self, scene)
             }
             fn build_2d(&self) -> Box<dyn $crate::gauges::Gauge<$crate::DVec2>> {
                 Box::new(self.clone())

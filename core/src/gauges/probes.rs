@@ -1,6 +1,6 @@
 //! Pressure probes.
 
-use super::{finite, Gauge, GaugeView};
+use super::{Gauge, GaugeContext, GaugeView};
 use crate::error::SceneError;
 use crate::neighbours::ParticleSet;
 use crate::vector::Vector;
@@ -71,20 +71,21 @@ impl PressureProbe {
 }
 
 impl<V: Vector> Gauge<V> for PressureProbe {
-    fn validate(&self, dimension: usize) -> Result<(), SceneError> {
+    fn validate(&self, scene: &GaugeContext) -> Result<(), SceneError> {
+        let dimension = scene.dimension;
         if self.position.len() != dimension {
             return Err(SceneError::invalid(
-                format!("gauges.{}.position", self.name),
+                scene.field("position"),
                 format!("{:?}", self.position),
                 format!("needs {dimension} coordinates"),
             ));
         }
-        for &c in &self.position {
-            finite(&self.name, "position", c)?;
+        for (axis, &c) in self.position.iter().enumerate() {
+            scene.inside_tank(&format!("position[{axis}]"), axis, c)?;
         }
         if !(self.sensor_size.is_finite() && self.sensor_size >= 0.0) {
             return Err(SceneError::invalid(
-                format!("gauges.{}.sensor_size", self.name),
+                scene.field("sensor_size"),
                 self.sensor_size,
                 "must be zero (a point) or a positive width in m",
             ));
@@ -92,7 +93,7 @@ impl<V: Vector> Gauge<V> for PressureProbe {
         if let Some(interval) = self.sample_interval {
             if !(interval.is_finite() && interval > 0.0) {
                 return Err(SceneError::invalid(
-                    format!("gauges.{}.sample_interval", self.name),
+                    scene.field("sample_interval"),
                     interval,
                     "must be a positive time in s",
                 ));

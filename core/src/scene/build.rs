@@ -3,7 +3,7 @@
 //! views), the neighbour grid sized for the tank and its motion, and the plugins' run-time
 //! copies.
 
-use super::{motion_reach, Scene};
+use super::Scene;
 use crate::eos::EosReference;
 use crate::error::SceneError;
 use crate::force::{ExtraPairPass, ForceModel, ForceSpec, PairPassContext, PairPassPlugin};
@@ -166,30 +166,14 @@ impl Scene {
         Some(SprayLimits { lower, upper })
     }
 
-    /// The neighbour grid: the tank with its wall layers and a kernel support around it, 50 %
-    /// headroom above an open tank for splashes, widened by the motion's reach.
+    /// The neighbour grid over [`Scene::grid_box`].
     fn neighbour_grid<V: Vector>(&self, support: f64) -> CellGrid {
-        let dx = self.resolution.spacing;
-        let layers = self.wall_layers() as f64;
-        let margin = V::from_fn(|_| (layers + 2.0) * dx + support);
-        let mut upper = V::from_slice(&self.tank.size);
-        if !self.tank.roof {
-            let axis = V::DIM - 1;
-            upper = V::from_fn(|a| {
-                if a == axis {
-                    upper.component(a) * 1.5
-                } else {
-                    upper.component(a)
-                }
-            });
-        }
-        let reach = self
-            .tank
-            .motion
-            .as_ref()
-            .map_or(0.0, |m| motion_reach(&**m, self.run.end_time));
-        let reach = V::from_fn(|_| reach);
-        CellGrid::new(-margin - reach, upper + margin + reach, support * 1.05)
+        let grid = self.grid_box(support);
+        CellGrid::new(
+            V::from_slice(&grid.lower),
+            V::from_slice(&grid.upper),
+            grid.cell_size,
+        )
     }
 }
 

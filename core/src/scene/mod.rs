@@ -12,19 +12,22 @@
 //! - `build`: the resolved parameters and the assembly of a simulation.
 
 mod build;
+pub mod document;
 mod geometry;
 pub mod overrides;
 pub mod schema;
+mod size;
 
 pub use crate::parameters::ResolvedParameters;
 pub use build::clone_via_json;
 pub use geometry::motion_reach;
 pub use overrides::{apply_override, one_line, parse_document};
 pub use schema::{Block, OutputSpec, Physics, Resolution, RunControl, Tank, VTK_FIELDS};
+pub use size::{available_memory_bytes, SizeEstimate};
 
 use crate::eos::EquationOfState;
 use crate::error::SceneError;
-use crate::gauges::GaugePlugin;
+use crate::gauges::{GaugeContext, GaugePlugin};
 use crate::integrator::Integrator;
 use crate::pair_terms::{DiffusionChoice, ViscosityChoice};
 use crate::plugin::KernelPlugin;
@@ -91,6 +94,15 @@ pub struct Scene {
     pub output: OutputSpec,
 }
 
+/// Most rows a gauge file may get over a run.
+const MAX_ROWS: f64 = 1e7;
+
+/// Most VTK frames a run may write.
+const MAX_FRAMES: f64 = 1e5;
+
+/// The reference cases a scene's `case` may name (its errors are computed against them).
+pub const KNOWN_CASES: [&str; 4] = ["sloshing", "dam_break", "obstacle", "lobovsky"];
+
 fn default_method() -> String {
     "sph".into()
 }
@@ -107,9 +119,10 @@ impl Scene {
 
     /// Deserialises and validates a parsed document.
     pub fn from_document(document: toml::Value) -> Result<Self, SceneError> {
-        let mut scene: Scene = document
-            .try_into()
-            .map_err(|e: toml::de::Error| SceneError::Parse(one_line(&e.to_string())))?;
+        document::check_document(&document, &document::SPH_TABLES)?;
+        document::check_bare_choices(&document, &document::SPH_BARE_CHOICES)?;
+        let mut scene: Scene = serde_path_to_error::deserialize(document.clone())
+            .map_err(|e| document::type_error(&document, &e))?;
         scene.validate()?;
         Ok(scene)
     }
@@ -180,6 +193,18 @@ impl Scene {
         if d != 2 && d != 3 {
             return Err(SceneError::invalid("dimension", d, "must be 2 or 3"));
         }
+        if let Some(case) = &self.case {
+            if !KNOWN_CASES.contains(&case.as_str()) {
+                return Err(SceneError::invalid(
+                    "case",
+                    format!("{case:?}"),
+                    format!(
+                        "not a reference case; known: {} (leave it out for a scene of your own)",
+                        KNOWN_CASES.join(", ")
+                    ),
+                ));
+            }
+        }
         self.physics.validate(d)?;
         self.resolution.validate()?;
         self.tank.validate(d, self.resolution.spacing)?;
@@ -194,20 +219,94 @@ impl Scene {
         self.viscosity.validate()?;
         self.density_diffusion.validate()?;
         self.output.validate()?;
+        if let Some(motion) = &self.tank.motion {
+            motion.validate(d)?;
+            self.validate_motion_values(&**motion)?;
+        }
+        self.validate_gauges()?;
+        self.validate_time_scales()?;
+        self.validate_size()?;
+        let reference = self.resolved().eos_reference();
+        self.eos.calibrate(reference)
+    }
+
+    /// Each gauge's parameters, and its name: a column of `gauges.csv` (and the file name of
+    /// a gauge with its own interval), so it must be unique, not `t`, and free of the
+    /// characters that would break a CSV header or a file name.
+    fn validate_gauges(&self) -> Result<(), SceneError> {
         let mut columns = std::collections::HashSet::new();
-        for g in &self.gauges {
-            g.validate(d)?;
-            if !columns.insert(g.column().to_string()) || g.column() == "t" {
+        for (index, g) in self.gauges.iter().enumerate() {
+            let field = format!("gauges[{index}].name");
+            let name = g.column();
+            if name.is_empty() || name.chars().count() > 64 {
                 return Err(SceneError::invalid(
-                    "gauges.name",
-                    g.column(),
+                    field,
+                    format!("{name:?}"),
+                    "a gauge name must have 1 to 64 characters",
+                ));
+            }
+            if let Some(c) = name.chars().find(|c| {
+                c.is_control() || matches!(c, ',' | '"' | '/' | '\\') || c.is_whitespace()
+            }) {
+                return Err(SceneError::invalid(
+                    field,
+                    format!("{name:?}"),
+                    format!("{c:?} cannot be part of a CSV column or file name (use letters, digits, _ or -)"),
+                ));
+            }
+            if !columns.insert(name.to_string()) || name == "t" {
+                return Err(SceneError::invalid(
+                    field,
+                    format!("{name:?}"),
                     "duplicate or reserved column name",
                 ));
             }
+            let context = GaugeContext {
+                index,
+                dimension: self.dimension,
+                tank_size: &self.tank.size,
+                spacing: self.resolution.spacing,
+            };
+            g.validate(&context)?;
+            if let Some(interval) = g.build_2d().sample_interval() {
+                if self.run.end_time / interval > MAX_ROWS {
+                    return Err(SceneError::invalid(
+                        format!("gauges[{index}].sample_interval"),
+                        interval,
+                        format!(
+                            "asks for more than {MAX_ROWS:e} samples over run.end_time = {} s",
+                            self.run.end_time
+                        ),
+                    ));
+                }
+            }
         }
-        self.validate_time_scales()?;
-        let reference = self.resolved().eos_reference();
-        self.eos.calibrate(reference)
+        Ok(())
+    }
+
+    /// A motion's displacement, velocity and acceleration finite over the run (sampled).
+    fn validate_motion_values(&self, motion: &dyn crate::motion::Motion) -> Result<(), SceneError> {
+        let end = self.run.end_time;
+        for k in 0..=200 {
+            let t = end * k as f64 / 200.0;
+            let values = [
+                ("displacement", motion.displacement(t)),
+                ("velocity", motion.velocity(t)),
+                ("acceleration", motion.acceleration(t)),
+            ];
+            for (what, v) in values {
+                if v.iter()
+                    .any(|x| !x.is_finite() || x.abs() > document::LARGEST_MAGNITUDE)
+                {
+                    return Err(SceneError::invalid(
+                        "tank.motion",
+                        format!("{what} {v:?} at t = {t} s"),
+                        "the motion must stay finite and of a physical size over the run",
+                    ));
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Output intervals and a fixed time step against the scene's CFL time step cfl·h/c0:
@@ -239,6 +338,33 @@ impl Scene {
                         ),
                     ));
                 }
+            }
+        }
+        let end = self.run.end_time;
+        let counts = [
+            (
+                "run.gauge_interval",
+                self.run.gauge_interval,
+                MAX_ROWS,
+                "gauge rows",
+            ),
+            (
+                "output.vtk_interval",
+                self.output.vtk_interval,
+                MAX_FRAMES,
+                "VTK frames",
+            ),
+        ];
+        for (field, interval, most, what) in counts {
+            if interval > 0.0 && end / interval > most {
+                return Err(SceneError::invalid(
+                    field,
+                    interval,
+                    format!(
+                        "would write {} {what} over run.end_time = {end} s (at most {most:e})",
+                        crate::error::significant_digits(end / interval, 3)
+                    ),
+                ));
             }
         }
         Ok(())
@@ -275,14 +401,21 @@ impl Scene {
                 ));
             }
         }
-        for (a, b) in self.fluid.iter().enumerate() {
-            for (c, e) in self.fluid.iter().enumerate().skip(a + 1) {
-                if boxes_overlap(b, e) {
-                    return Err(SceneError::invalid(
-                        format!("fluid[{c}]"),
-                        format!("min {:?} max {:?}", e.min, e.max),
-                        format!("overlaps fluid[{a}]"),
-                    ));
+        for kind in ["fluid", "obstacles"] {
+            let blocks = if kind == "fluid" {
+                &self.fluid
+            } else {
+                &self.obstacles
+            };
+            for (a, b) in blocks.iter().enumerate() {
+                for (c, e) in blocks.iter().enumerate().skip(a + 1) {
+                    if boxes_overlap(b, e) {
+                        return Err(SceneError::invalid(
+                            format!("{kind}[{c}]"),
+                            format!("min {:?} max {:?}", e.min, e.max),
+                            format!("overlaps {kind}[{a}] (their particles would lie on top of each other)"),
+                        ));
+                    }
                 }
             }
         }

@@ -42,6 +42,9 @@ pub struct Resolution {
     #[serde(default)]
     pub wall_layers: Option<usize>,
 }
+/// Most layers of wall particles a scene may ask for.
+pub const MAX_WALL_LAYERS: usize = 32;
+
 fn default_smoothing_ratio() -> f64 {
     1.3
 }
@@ -158,7 +161,25 @@ impl Physics {
         if let Some(c) = self.sound_speed {
             check_positive("physics.sound_speed", c)?;
         }
-        check_positive("physics.sound_speed_factor", self.sound_speed_factor)
+        check_positive("physics.sound_speed_factor", self.sound_speed_factor)?;
+        // Weak compressibility needs c0 well above the flow speed (about sqrt(2 g H)); a
+        // factor below 1 is a supersonic flow, one above 1000 only shrinks the time step.
+        if !(1.0..=1000.0).contains(&self.sound_speed_factor) {
+            return Err(SceneError::invalid(
+                "physics.sound_speed_factor",
+                self.sound_speed_factor,
+                "must be in [1, 1000] (10 gives density variations of about 1 %)",
+            ));
+        }
+        let g = self.gravity_magnitude();
+        if g > 1000.0 {
+            return Err(SceneError::invalid(
+                "physics.gravity",
+                format!("{:?}", self.gravity),
+                "more than 1000 m/s² (about 100 g)",
+            ));
+        }
+        Ok(())
     }
 
     /// |g|.
@@ -172,19 +193,23 @@ impl Resolution {
     pub fn validate(&self) -> Result<(), SceneError> {
         check_positive("resolution.spacing", self.spacing)?;
         check_positive("resolution.smoothing_ratio", self.smoothing_ratio)?;
-        if !(0.5..=4.0).contains(&self.smoothing_ratio) {
+        // Below h = dx a particle has fewer than about 12 neighbours in 2D (support 2h):
+        // the sums of SPH are then no approximation of the integrals they stand for.
+        if !(1.0..=4.0).contains(&self.smoothing_ratio) {
             return Err(SceneError::invalid(
                 "resolution.smoothing_ratio",
                 self.smoothing_ratio,
-                "h/dx outside [0.5, 4]",
+                "h/dx must be in [1, 4] (1.2 to 2 is usual)",
             ));
         }
-        if let Some(0) = self.wall_layers {
-            return Err(SceneError::invalid(
-                "resolution.wall_layers",
-                0,
-                "at least one layer is needed",
-            ));
+        if let Some(layers) = self.wall_layers {
+            if !(1..=MAX_WALL_LAYERS).contains(&layers) {
+                return Err(SceneError::invalid(
+                    "resolution.wall_layers",
+                    layers,
+                    format!("must be 1 to {MAX_WALL_LAYERS} (a kernel support of 3h at h = 4 dx needs 12)"),
+                ));
+            }
         }
         Ok(())
     }
@@ -203,14 +228,6 @@ impl Tank {
                 "resolution.spacing",
                 dx,
                 format!("fewer than 4 particles across the tank ({smallest} m)"),
-            ));
-        }
-        let cells = self.size.iter().map(|s| s / dx).product::<f64>();
-        if cells > 5.0e7 {
-            return Err(SceneError::invalid(
-                "resolution.spacing",
-                dx,
-                format!("would create about {cells:.2e} particles"),
             ));
         }
         Ok(())

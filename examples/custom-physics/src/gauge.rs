@@ -1,7 +1,7 @@
 //! A gauge: the smallest distance of a fluid particle to the tank's inner faces.
 
 use ressac_core::gauges::{Gauge, GaugeView};
-use ressac_core::{SceneError, Vector};
+use ressac_core::Vector;
 use serde::{Deserialize, Serialize};
 
 /// Scene name: `[[gauges]] type = "WallClearance"`, `name = "..."`.
@@ -18,16 +18,6 @@ pub struct WallClearance {
 }
 
 impl<V: Vector> Gauge<V> for WallClearance {
-    fn validate(&self, _dimension: usize) -> Result<(), SceneError> {
-        if self.name.is_empty() {
-            return Err(SceneError::invalid(
-                "gauges.name",
-                "\"\"",
-                "must not be empty",
-            ));
-        }
-        Ok(())
-    }
     fn measure(&mut self, view: &GaugeView<V>) -> Option<f64> {
         let top = V::DIM - 1;
         (0..view.particles.fluid_count)

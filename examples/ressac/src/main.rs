@@ -106,7 +106,7 @@ fn progress_bar(quiet: bool) -> ProgressBar {
     }
     let bar = ProgressBar::new(1000);
     bar.set_style(
-        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {bar:40} {msg} (left ~{eta})")
+        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {bar:40} {msg}")
             .expect("template"),
     );
     bar
@@ -115,7 +115,29 @@ fn progress_bar(quiet: bool) -> ProgressBar {
 /// Sets a run bar to simulated time t of `end`.
 fn show_time(bar: &ProgressBar, t: f64, end: f64) {
     bar.set_position((1000.0 * t / end) as u64);
-    bar.set_message(format!("t = {t:.3} / {end} s"));
+    let elapsed = bar.elapsed().as_secs_f64();
+    let left = if t > 0.0 && elapsed > 1.0 {
+        readable_duration(elapsed * (end - t).max(0.0) / t)
+    } else {
+        "?".into()
+    };
+    bar.set_message(format!("t = {t:.3} / {end} s (left ~{left})"));
+}
+
+/// A duration in the largest unit that keeps it readable (`42 s`, `3.5 min`, `2.1 h`,
+/// `12 days`, `3.2e4 years`).
+fn readable_duration(seconds: f64) -> String {
+    if seconds < 90.0 {
+        format!("{seconds:.0} s")
+    } else if seconds < 5400.0 {
+        format!("{:.1} min", seconds / 60.0)
+    } else if seconds < 2.0 * 86_400.0 {
+        format!("{:.1} h", seconds / 3600.0)
+    } else if seconds < 365.0 * 86_400.0 {
+        format!("{:.0} days", seconds / 86_400.0)
+    } else {
+        format!("{:.2e} years", seconds / (365.25 * 86_400.0))
+    }
 }
 
 /// Two bars for a series of runs: the series (`label` k/n) and the current run.

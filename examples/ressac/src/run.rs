@@ -8,7 +8,8 @@
 use crate::metrics::{case_errors, CaseReference};
 use crate::CliError;
 use ressac_core::run::run_scene_with_summary_hook;
-use ressac_core::scene::{one_line, parse_document};
+use ressac_core::scene::document::{check_document, type_error};
+use ressac_core::scene::parse_document;
 use ressac_core::summary::CaseErrors;
 use ressac_core::Scene;
 use serde_json::Value;
@@ -88,14 +89,17 @@ fn run_sph(
     Ok(serde_json::to_value(&outcome.summary).expect("summary serialises"))
 }
 
+/// The tables of a VOF scene (see [`check_document`]).
+const VOF_TABLES: [&str; 5] = ["tank", "fluids", "water.*", "obstacle.*", "motion"];
+
 fn run_vof(
     document: toml::Value,
     out: &Path,
     progress: &mut (dyn FnMut(f64, f64) + Send),
 ) -> Result<Value, CliError> {
-    let scene: ressac_vof::VofScene = document.try_into().map_err(|e: toml::de::Error| {
-        CliError::Input(format!("scene file: {}", one_line(&e.to_string())))
-    })?;
+    check_document(&document, &VOF_TABLES)?;
+    let scene: ressac_vof::VofScene = serde_path_to_error::deserialize(document.clone())
+        .map_err(|e| CliError::from(type_error(&document, &e)))?;
     scene
         .validate()
         .map_err(|e| CliError::Input(e.to_string()))?;
