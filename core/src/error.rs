@@ -91,6 +91,15 @@ pub enum Error {
     /// A failed run.
     #[error(transparent)]
     Run(#[from] RunError),
+    /// A file of the run folder could not be written: the file and the system's reason
+    /// (`could not write OUT/particles_00012.vtp: No space left on device (os error 28)`).
+    #[error("could not write {path}: {message}")]
+    Write {
+        /// The file.
+        path: String,
+        /// The system message.
+        message: String,
+    },
     /// File output.
     #[error("output {path}: {message}")]
     Io {
@@ -102,6 +111,14 @@ pub enum Error {
 }
 
 impl Error {
+    /// The failed write of `path`.
+    pub fn write(path: &std::path::Path, err: std::io::Error) -> Self {
+        Error::Write {
+            path: path.display().to_string(),
+            message: err.to_string(),
+        }
+    }
+
     /// Wraps an I/O error with the path it concerns.
     pub fn io(path: &std::path::Path, err: impl std::fmt::Display) -> Self {
         Error::Io {

@@ -1,5 +1,11 @@
 //! The run folder: `gauges.csv`, `surface_<t>.csv`, `summary.json` and a `.pvd` series of
 //! `.vtp` particle files that ParaView opens (File → Open → `particles.pvd`).
+//!
+//! Every file but the streamed gauge files is written whole to a temporary name in the same
+//! folder (`.tmp-<name>`) and then renamed into place, so that a killed run or a failed write
+//! never leaves a truncated file under its final name, nor lists one in the `.pvd`. The
+//! streamed gauge files ([`StreamedCsv`]) are written in whole rows. A write error is an
+//! [`Error::Write`] that names the file and the system's reason.
 
 use crate::error::Error;
 use crate::gauges::SurfacePoint;
@@ -7,7 +13,7 @@ use crate::particles::Particles;
 use crate::summary::Summary;
 use crate::vector::Vector;
 use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::{Seek, SeekFrom, Write as _};
 use std::path::{Path, PathBuf};
 use vtkio::model::{
     Attribute, Attributes, ByteOrder, DataSet, IOBuffer, PolyDataPiece, Version, VertexNumbers, Vtk,
@@ -16,24 +22,21 @@ use vtkio::model::{
 /// Writer of one run folder.
 pub struct RunFolder {
     dir: PathBuf,
-    gauges: BufWriter<File>,
+    gauges: StreamedCsv,
     vtk_entries: Vec<(f64, String)>,
 }
 
 impl RunFolder {
     /// Creates the folder (and parents) and the gauge file with its header.
     pub fn create(dir: &Path, columns: &[String]) -> Result<Self, Error> {
-        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        std::fs::create_dir_all(dir).map_err(|e| Error::write(dir, e))?;
         clear_run_outputs(dir)?;
-        let path = dir.join("gauges.csv");
-        let file = File::create(&path).map_err(|e| Error::io(&path, e))?;
-        let mut gauges = BufWriter::new(file);
         let mut header = String::from("t");
         for c in columns {
             header.push(',');
             header.push_str(c);
         }
-        writeln!(gauges, "{header}").map_err(|e| Error::io(&path, e))?;
+        let gauges = StreamedCsv::create(&dir.join("gauges.csv"), &header)?;
         Ok(Self {
             dir: dir.to_path_buf(),
             gauges,
@@ -55,14 +58,12 @@ impl RunFolder {
                 line.push_str(&format!("{v:.8e}"));
             }
         }
-        writeln!(self.gauges, "{line}").map_err(|e| Error::io(&self.dir.join("gauges.csv"), e))
+        self.gauges.row(&line)
     }
 
     /// Flushes the gauge file (so a stopped run keeps what it measured).
     pub fn flush(&mut self) -> Result<(), Error> {
-        self.gauges
-            .flush()
-            .map_err(|e| Error::io(&self.dir.join("gauges.csv"), e))
+        self.gauges.flush()
     }
 
     /// Writes `surface_<t>.csv` (t with two decimals): every coordinate of each free-surface
@@ -81,9 +82,7 @@ impl RunFolder {
             }
             text.push_str(if point.detached { "1\n" } else { "0\n" });
         }
-        write_atomically(&path, |tmp| {
-            std::fs::write(tmp, text).map_err(|e| Error::io(tmp, e))
-        })
+        write_atomically(&path, text.as_bytes())
     }
 
     /// Writes `fluid_<t>.csv` (t with two decimals): every coordinate of each fluid particle
@@ -101,9 +100,7 @@ impl RunFolder {
             }
             text.push_str(&format!("{p:.6e}\n"));
         }
-        write_atomically(&path, |tmp| {
-            std::fs::write(tmp, text).map_err(|e| Error::io(tmp, e))
-        })
+        write_atomically(&path, text.as_bytes())
     }
 
     /// Writes `summary.json` (keys in alphabetical order, through a JSON value).
@@ -111,9 +108,7 @@ impl RunFolder {
         let path = self.dir.join("summary.json");
         let value = serde_json::to_value(summary).expect("summary serialises");
         let text = serde_json::to_string_pretty(&value).expect("summary serialises");
-        write_atomically(&path, |tmp| {
-            std::fs::write(tmp, text).map_err(|e| Error::io(tmp, e))
-        })
+        write_atomically(&path, text.as_bytes())
     }
 
     /// Writes one `.vtp` file of the series and rewrites `particles.pvd`.
@@ -143,9 +138,7 @@ impl RunFolder {
         }
         pvd.push_str("  </Collection>\n</VTKFile>\n");
         let path = self.dir.join("particles.pvd");
-        write_atomically(&path, |tmp| {
-            std::fs::write(tmp, pvd).map_err(|e| Error::io(tmp, e))
-        })
+        write_atomically(&path, pvd.as_bytes())
     }
 }
 
@@ -222,30 +215,124 @@ pub fn write_vtp<V: Vector>(
         data: DataSet::inline(piece),
         file_path: None,
     };
-    write_atomically(path, |tmp| vtk.export(tmp).map_err(|e| Error::io(path, e)))
+    let mut bytes = Vec::new();
+    vtk.write_xml(&mut bytes).map_err(|e| Error::io(path, e))?;
+    write_atomically(path, &bytes)
 }
 
-/// Writes `path` through a temporary file in the same folder (`.tmp-<name>`, same extension)
-/// that is then renamed into place, so that a killed run never leaves a truncated file under
-/// the final name.
-fn write_atomically(
-    path: &Path,
-    write: impl FnOnce(&Path) -> Result<(), Error>,
-) -> Result<(), Error> {
+/// Reads back a VTK XML file (`.vtp`, `.vti`, …) whole, so that a caller can check that the
+/// files of a run folder are not truncated.
+pub fn read_vtk_file(path: &Path) -> Result<(), Error> {
+    vtkio::Vtk::import(path)
+        .map(|_| ())
+        .map_err(|e| Error::io(path, e))
+}
+
+/// Writes `bytes` to `path` through a temporary file in the same folder (`.tmp-<name>`, same
+/// extension) that is renamed into place once it is written whole, so that a killed run never
+/// leaves a truncated file under the final name; on failure the temporary file is removed and
+/// the error names `path`.
+fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     let temporary = path.with_file_name(format!(".tmp-{name}"));
-    write(&temporary)?;
-    std::fs::rename(&temporary, path).map_err(|e| Error::io(path, e))
+    let written =
+        std::fs::write(&temporary, bytes).and_then(|()| std::fs::rename(&temporary, path));
+    written.map_err(|e| {
+        let _ = std::fs::remove_file(&temporary);
+        Error::write(path, e)
+    })
+}
+
+/// A CSV file streamed in whole rows: rows are gathered in memory and written at
+/// [`StreamedCsv::flush`] (the runner flushes every second of wall time and at the end) or
+/// when 64 KiB are waiting. Rows that cannot all be written (a full disk, a file size limit)
+/// are cut off again, so the file always ends with a whole row. Dropping it writes what is
+/// waiting, as far as it can.
+pub struct StreamedCsv {
+    file: File,
+    path: PathBuf,
+    waiting: String,
+    /// The length of the rows written whole so far, bytes.
+    whole_length: u64,
+}
+
+impl StreamedCsv {
+    /// Rows waiting beyond this many bytes are written at once.
+    const WAITING_LIMIT: usize = 64 * 1024;
+
+    /// Creates (or truncates) `path` and writes its header row.
+    pub fn create(path: &Path, header: &str) -> Result<Self, Error> {
+        let file = File::create(path).map_err(|e| Error::write(path, e))?;
+        let mut csv = Self {
+            file,
+            path: path.to_path_buf(),
+            waiting: String::new(),
+            whole_length: 0,
+        };
+        csv.row(header)?;
+        csv.flush()?;
+        Ok(csv)
+    }
+
+    /// Appends one row (without its newline).
+    pub fn row(&mut self, line: &str) -> Result<(), Error> {
+        self.waiting.push_str(line);
+        self.waiting.push('\n');
+        if self.waiting.len() >= Self::WAITING_LIMIT {
+            self.flush()?;
+        }
+        Ok(())
+    }
+
+    /// Writes the waiting rows; when they cannot all be written, the file is cut back to the
+    /// last whole row that was.
+    pub fn flush(&mut self) -> Result<(), Error> {
+        let bytes = self.waiting.as_bytes();
+        let mut written = 0;
+        while written < bytes.len() {
+            match self.file.write(&bytes[written..]) {
+                Ok(0) => {
+                    return Err(self.cut_to_whole_row(written, std::io::ErrorKind::WriteZero.into()))
+                }
+                Ok(n) => written += n,
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+                Err(e) => return Err(self.cut_to_whole_row(written, e)),
+            }
+        }
+        self.whole_length += written as u64;
+        self.waiting.clear();
+        Ok(())
+    }
+
+    /// After a failed write of the first `written` waiting bytes: keeps the whole rows among
+    /// them, cuts the file after the last one, and gives the error naming the file.
+    fn cut_to_whole_row(&mut self, written: usize, e: std::io::Error) -> Error {
+        let kept = self.waiting.as_bytes()[..written]
+            .iter()
+            .rposition(|&b| b == b'\n')
+            .map_or(0, |k| k + 1);
+        self.whole_length += kept as u64;
+        self.waiting.drain(..kept);
+        let _ = self.file.set_len(self.whole_length);
+        let _ = self.file.seek(SeekFrom::Start(self.whole_length));
+        Error::write(&self.path, e)
+    }
+}
+
+impl Drop for StreamedCsv {
+    fn drop(&mut self) {
+        let _ = self.flush();
+    }
 }
 
 /// Deletes the files an earlier SPH run wrote into `dir` (gauges and own-interval gauges,
 /// summary, VTK series, surfaces, fluid snapshots, failure neighbourhood, temporaries), so that the folder holds
 /// one run only. Other files are left alone.
 pub fn clear_run_outputs(dir: &Path) -> Result<(), Error> {
-    let entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
+    let entries = std::fs::read_dir(dir).map_err(|e| Error::write(dir, e))?;
     for entry in entries.flatten() {
         let name = entry.file_name().to_string_lossy().into_owned();
         let stale = matches!(
@@ -258,7 +345,7 @@ pub fn clear_run_outputs(dir: &Path) -> Result<(), Error> {
                 || name.starts_with("gauge_"))
                 && name.ends_with(".csv"));
         if stale && entry.path().is_file() {
-            std::fs::remove_file(entry.path()).map_err(|e| Error::io(&entry.path(), e))?;
+            std::fs::remove_file(entry.path()).map_err(|e| Error::write(&entry.path(), e))?;
         }
     }
     Ok(())

@@ -8,14 +8,13 @@
 
 use crate::error::{Error, RunError, SceneError};
 use crate::gauges::{free_surface, Gauge, GaugeView};
-use crate::output::{write_vtp, RunFolder};
+use crate::output::{write_vtp, RunFolder, StreamedCsv};
 use crate::parallel::with_busy_workers;
 use crate::scene::Scene;
 use crate::simulation::Simulation;
 use crate::summary::Summary;
 use crate::vector::Vector;
 use std::any::Any;
-use std::io::Write;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
@@ -451,8 +450,7 @@ struct SampledGauge {
     next: u64,
     /// The previous step's time and value.
     previous: Option<(f64, Option<f64>)>,
-    path: std::path::PathBuf,
-    file: std::io::BufWriter<std::fs::File>,
+    file: StreamedCsv,
 }
 
 impl SampledGauges {
@@ -476,15 +474,12 @@ impl SampledGauges {
                 .into());
             }
             let path = dir.join(format!("gauge_{}.csv", columns[index]));
-            let file = std::fs::File::create(&path).map_err(|e| Error::io(&path, e))?;
-            let mut file = std::io::BufWriter::new(file);
-            writeln!(file, "t,{}", columns[index]).map_err(|e| Error::io(&path, e))?;
+            let file = StreamedCsv::create(&path, &format!("t,{}", columns[index]))?;
             sampled.push(SampledGauge {
                 index,
                 interval,
                 next: 0,
                 previous: None,
-                path,
                 file,
             });
         }
@@ -519,7 +514,7 @@ impl SampledGauges {
                     _ => None,
                 };
                 let cell = value.map_or(String::new(), |v| format!("{v:.8e}"));
-                writeln!(g.file, "{t:.9},{cell}").map_err(|e| Error::io(&g.path, e))?;
+                g.file.row(&format!("{t:.9},{cell}"))?;
                 g.next += 1;
             }
             g.previous = Some(now);
@@ -529,7 +524,7 @@ impl SampledGauges {
 
     fn flush(&mut self) -> Result<(), Error> {
         for g in &mut self.gauges {
-            g.file.flush().map_err(|e| Error::io(&g.path, e))?;
+            g.file.flush()?;
         }
         Ok(())
     }

@@ -45,10 +45,13 @@
 //! * [`output`]: the run-folder files.
 //!
 //! ## Run folder
-//! [`run`] writes `gauges.csv` (one row per `gauge_interval`), `surface_<t>.csv` at the
-//! profile times (t with two decimals), `summary.json`, and, when `vtk_interval > 0`,
-//! `vof_<n>.vti` files listed by `vof.pvd`. For the obstacle case it also writes
-//! `air_pocket.csv` (`t,regions,area,mean_pressure,largest_area,largest_mean_pressure,open_air_pressure`).
+//! [`run`] first deletes the files an earlier run left in the folder, then writes
+//! `gauges.csv` (one row per `gauge_interval`), `surface_<t>.csv` at the profile times (t
+//! with two decimals), `summary.json` (last, with `"status": "completed"`), and, when
+//! `vtk_interval > 0`, `vof_<n>.vti` files listed by `vof.pvd`. For the obstacle case it also
+//! writes `air_pocket.csv`
+//! (`t,regions,area,mean_pressure,largest_area,largest_mean_pressure,open_air_pressure`).
+//! [`output`] says how each file survives a killed run or a failed write.
 
 pub mod advect;
 pub mod gauges;
@@ -83,9 +86,9 @@ pub enum VofError {
     /// The solution became non-finite or unphysical.
     #[error("VOF run diverged at step {step}, t = {t:.6} s: {what}")]
     Diverged { step: usize, t: f64, what: String },
-    /// A file could not be written.
-    #[error("VOF output error: {0}")]
-    Io(String),
+    /// A file of the run folder could not be written: the file and the system's reason.
+    #[error("could not write {path}: {message}")]
+    Io { path: String, message: String },
     /// The caller asked the run to stop (for example on SIGINT); the gauge files hold the run
     /// up to `t`, and no summary is written.
     #[error("VOF run interrupted at step {step}, t = {t:.6} s; gauges.csv holds it up to there")]

@@ -1,6 +1,13 @@
 //! Run-folder files: `gauges.csv`, `surface_<t>.csv`, VTK image data (`.vti`) and the `.pvd`
 //! collection that ParaView opens as a time series.
 //!
+//! Every file but the streamed CSV files is written whole to a temporary name in the same
+//! folder (`.tmp-<name>`) and then renamed into place, so that a killed run or a failed write
+//! never leaves a truncated file under its final name (nor lists one in `vof.pvd`). The
+//! streamed CSV files (`gauges.csv`, `air_pocket.csv`) are written one whole row at a time;
+//! a row that cannot be written whole is cut off again, so they always end with a whole row.
+//! A write error names the file and the system's reason.
+//!
 //! The `.vti` files are VTK XML ImageData with ASCII cell data: `volume_fraction`,
 //! `pressure` (Pa), `velocity` (cell-centred mean of the face velocities, m/s, 3 components
 //! with z = 0) and `solid` (1 in obstacle cells). The grid origin is the tank's bottom-left
@@ -8,42 +15,90 @@
 
 use std::fmt::Write as _;
 use std::fs::File;
-use std::io::{BufWriter, Write};
-use std::path::Path;
+use std::io::{Seek, SeekFrom, Write};
+use std::path::{Path, PathBuf};
 
 use crate::grid::Grid;
 use crate::VofError;
 
+/// The error of a failed write of `path`.
 pub(crate) fn io_err(path: &Path, e: std::io::Error) -> VofError {
-    VofError::Io(format!("{}: {e}", path.display()))
+    VofError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
 }
 
-/// Writes `text` to `path`.
+/// Writes `text` to `path` through a temporary file in the same folder (`.tmp-<name>`) that
+/// is renamed into place once it is written whole; on failure the temporary file is removed
+/// and the error names `path`.
 pub(crate) fn write_file(path: &Path, text: &str) -> Result<(), VofError> {
-    std::fs::write(path, text).map_err(|e| io_err(path, e))
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let temporary = path.with_file_name(format!(".tmp-{name}"));
+    let written = std::fs::write(&temporary, text).and_then(|()| std::fs::rename(&temporary, path));
+    written.map_err(|e| {
+        let _ = std::fs::remove_file(&temporary);
+        io_err(path, e)
+    })
 }
 
-/// A buffered CSV writer with a fixed header.
+/// Deletes the files an earlier VOF run wrote into `dir` (gauges, air pocket, summary, VTK
+/// series, surface and fraction profiles, temporaries), so that the folder holds one run
+/// only. Other files are left alone.
+pub(crate) fn clear_run_outputs(dir: &Path) -> Result<(), VofError> {
+    let entries = std::fs::read_dir(dir).map_err(|e| io_err(dir, e))?;
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let stale = matches!(
+            name.as_str(),
+            "gauges.csv" | "air_pocket.csv" | "summary.json" | "vof.pvd"
+        ) || name.starts_with(".tmp-")
+            || (name.starts_with("vof_") && name.ends_with(".vti"))
+            || ((name.starts_with("surface_") || name.starts_with("fraction_"))
+                && name.ends_with(".csv"));
+        if stale && entry.path().is_file() {
+            std::fs::remove_file(entry.path()).map_err(|e| io_err(&entry.path(), e))?;
+        }
+    }
+    Ok(())
+}
+
+/// A CSV file with a fixed header, written one whole row at a time (unbuffered, so every row
+/// is in the file when [`Csv::line`] returns).
 pub(crate) struct Csv {
-    w: BufWriter<File>,
-    path: std::path::PathBuf,
+    file: File,
+    path: PathBuf,
+    /// The length of the rows written whole so far, bytes.
+    whole_length: u64,
 }
 
 impl Csv {
+    /// Creates (or truncates) `path` and writes the header.
     pub fn create(path: &Path, header: &str) -> Result<Self, VofError> {
-        let f = File::create(path).map_err(|e| io_err(path, e))?;
+        let file = File::create(path).map_err(|e| io_err(path, e))?;
         let mut csv = Csv {
-            w: BufWriter::new(f),
+            file,
             path: path.to_path_buf(),
+            whole_length: 0,
         };
         csv.line(header)?;
         Ok(csv)
     }
+
+    /// Appends one row; a row that cannot be written whole (a full disk, a file size limit)
+    /// is cut off again, so that the file still ends with a whole row.
     pub fn line(&mut self, s: &str) -> Result<(), VofError> {
-        writeln!(self.w, "{s}").map_err(|e| io_err(&self.path, e))
-    }
-    pub fn flush(&mut self) -> Result<(), VofError> {
-        self.w.flush().map_err(|e| io_err(&self.path, e))
+        let row = format!("{s}\n");
+        if let Err(e) = self.file.write_all(row.as_bytes()) {
+            let _ = self.file.set_len(self.whole_length);
+            let _ = self.file.seek(SeekFrom::Start(self.whole_length));
+            return Err(io_err(&self.path, e));
+        }
+        self.whole_length += row.len() as u64;
+        Ok(())
     }
 }
 

@@ -34,9 +34,13 @@ pub fn link_plugins() {
 /// Why a command failed.
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
-    /// Bad input or I/O.
+    /// Bad input (or a file that could not be read).
     #[error("{0}")]
     Input(String),
+    /// A file of a run folder could not be written; the message names it and the system's
+    /// reason. A series of runs stops at it rather than record it as the run's outcome.
+    #[error("{0}")]
+    Output(String),
     /// The run started and stopped with a diagnosis (its folder holds what was measured).
     #[error("{0}")]
     Stopped(String),
@@ -53,6 +57,9 @@ impl From<SceneError> for CliError {
 
 impl From<Error> for CliError {
     fn from(e: Error) -> Self {
-        CliError::Input(e.to_string())
+        match e {
+            Error::Write { .. } => CliError::Output(e.to_string()),
+            _ => CliError::Input(e.to_string()),
+        }
     }
 }

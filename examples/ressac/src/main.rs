@@ -334,7 +334,7 @@ fn run(
             println!("{}", brief(&summary));
             ExitCode::SUCCESS
         }
-        Err(CliError::Input(message)) => {
+        Err(CliError::Input(message) | CliError::Output(message)) => {
             eprintln!("error: {message}");
             ExitCode::from(2)
         }

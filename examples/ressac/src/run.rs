@@ -126,6 +126,7 @@ fn run_vof(
     )
     .map_err(|e| match e {
         ressac_vof::VofError::Interrupted { .. } => CliError::Interrupted(e.to_string()),
+        ressac_vof::VofError::Io { .. } => CliError::Output(e.to_string()),
         _ => CliError::Stopped(e.to_string()),
     })?;
     if let Some(e) = error_failure {
@@ -166,13 +167,15 @@ pub fn read_summary(dir: &Path) -> Result<Value, CliError> {
 
 /// Creates an output folder (and its parents).
 pub fn create_output_dir(dir: &Path) -> Result<(), CliError> {
-    std::fs::create_dir_all(dir).map_err(|e| CliError::Input(format!("{}: {e}", dir.display())))
+    std::fs::create_dir_all(dir)
+        .map_err(|e| CliError::Output(format!("could not write {}: {e}", dir.display())))
 }
 
 /// A run of a series (validation matrix or stability suite): an embedded scene file and its
 /// overrides, run into `dir`, or, with `reuse`, taken from `dir` when its `spec.json` records
-/// the same scene and overrides and a `summary.json` exists. Returns the summary (when one
-/// was written) and the failure message of a stopped run.
+/// the same scene and overrides and the folder holds that run whole ([`folder_is_whole`]).
+/// Returns the summary (when one was written) and the failure message of a stopped run; an
+/// interruption or a write error ends the series instead.
 pub fn run_or_reuse(
     scene_name: &str,
     scene_text: &str,
@@ -199,35 +202,120 @@ pub fn run_or_reuse(
         }
     }
     create_output_dir(dir)?;
-    std::fs::write(dir.join("spec.json"), spec.to_string())
-        .map_err(|e| CliError::Input(format!("{}: {e}", dir.display())))?;
-    // A stale summary must not stand for this run if it stops before writing its own.
-    let _ = std::fs::remove_file(dir.join("summary.json"));
+    // A stale summary must not stand for this run if it stops (or is killed) before its
+    // solver clears the folder: it goes before the new spec.json is written.
+    let summary_path = dir.join("summary.json");
+    match std::fs::remove_file(&summary_path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            return Err(CliError::Output(format!(
+                "could not write {}: {e}",
+                summary_path.display()
+            )))
+        }
+        _ => {}
+    }
+    let spec_path = dir.join("spec.json");
+    std::fs::write(&spec_path, spec.to_string())
+        .map_err(|e| CliError::Output(format!("could not write {}: {e}", spec_path.display())))?;
     let outcome = run_text(scene_text, overrides, dir, progress);
-    if let Err(CliError::Interrupted(message)) = outcome {
-        return Err(CliError::Interrupted(message));
+    if let Err(e @ (CliError::Interrupted(_) | CliError::Output(_))) = outcome {
+        return Err(e);
     }
     Ok((read_summary(dir).ok(), outcome.err().map(|e| e.to_string())))
 }
 
-/// Whether a run folder holds a finished run: a `summary.json` that parses and does not say
-/// "interrupted", and a `gauges.csv` with a header, at least one row and a last line that
-/// ends with a newline and has as many fields as the header.
-fn folder_is_whole(dir: &Path) -> bool {
+/// Whether a run folder holds a whole run, SPH or VOF, judged alike:
+/// - a `summary.json` that parses and whose `status` is "completed" or "stopped" (a diagnosis
+///   is a result of the run; an interrupted run, or a summary without a status, is not);
+/// - no temporary `.tmp-*` file (a write that never finished);
+/// - every file the summary lists in `files` is there;
+/// - a `gauges.csv` with a header and at least one row, every row with the header's number
+///   of fields and ending with a newline;
+/// - every file listed by a `.pvd` collection in the folder is there and ends with its
+///   closing `</VTKFile>` tag.
+pub fn folder_is_whole(dir: &Path) -> bool {
     let Ok(summary) = read_summary(dir) else {
         return false;
     };
-    if summary.get("status").and_then(Value::as_str) == Some("interrupted") {
+    let finished = matches!(
+        summary.get("status").and_then(Value::as_str),
+        Some("completed" | "stopped")
+    );
+    let Ok(entries) = std::fs::read_dir(dir) else {
         return false;
+    };
+    let names: Vec<String> = entries
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    let listed_files_present = summary
+        .get("files")
+        .and_then(Value::as_array)
+        .is_none_or(|files| {
+            files
+                .iter()
+                .all(|f| f.as_str().is_some_and(|f| dir.join(f).is_file()))
+        });
+    finished
+        && listed_files_present
+        && !names.iter().any(|n| n.starts_with(".tmp-"))
+        && gauges_are_whole(&dir.join("gauges.csv"))
+        && names
+            .iter()
+            .filter(|n| n.ends_with(".pvd"))
+            .all(|n| collection_is_whole(dir, &dir.join(n)))
+}
+
+/// Whether a CSV file has a header, at least one row, and rows of the header's width, the
+/// last one ending with a newline.
+fn gauges_are_whole(path: &Path) -> bool {
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return false;
+    };
+    let mut lines = text.lines();
+    let Some(width) = lines.next().map(|header| header.split(',').count()) else {
+        return false;
+    };
+    let mut rows = 0;
+    for line in lines {
+        if line.split(',').count() != width {
+            return false;
+        }
+        rows += 1;
     }
-    let Ok(gauges) = std::fs::read_to_string(dir.join("gauges.csv")) else {
+    text.ends_with('\n') && rows >= 1
+}
+
+/// Whether every file a `.pvd` collection lists (its `file="…"` attributes, relative to
+/// `dir`) is there and ends with the closing `</VTKFile>` tag.
+fn collection_is_whole(dir: &Path, pvd: &Path) -> bool {
+    let Ok(text) = std::fs::read_to_string(pvd) else {
         return false;
     };
-    let lines: Vec<&str> = gauges.lines().collect();
-    let (Some(header), Some(last)) = (lines.first(), lines.last()) else {
+    text.trim_end().ends_with("</VTKFile>")
+        && text
+            .split("file=\"")
+            .skip(1)
+            .filter_map(|rest| rest.split('"').next())
+            .all(|file| ends_with_closing_tag(&dir.join(file)))
+}
+
+/// Whether a VTK XML file ends with `</VTKFile>` (and trailing white space), reading only its
+/// last bytes.
+fn ends_with_closing_tag(path: &Path) -> bool {
+    use std::io::{Read, Seek, SeekFrom};
+    let Ok(mut file) = std::fs::File::open(path) else {
         return false;
     };
-    gauges.ends_with('\n')
-        && lines.len() >= 2
-        && last.split(',').count() == header.split(',').count()
+    let Ok(length) = file.seek(SeekFrom::End(0)) else {
+        return false;
+    };
+    let mut tail = Vec::new();
+    let read = file
+        .seek(SeekFrom::Start(length.saturating_sub(64)))
+        .and_then(|_| file.read_to_end(&mut tail));
+    read.is_ok()
+        && String::from_utf8_lossy(&tail)
+            .trim_end()
+            .ends_with("</VTKFile>")
 }

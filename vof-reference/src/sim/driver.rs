@@ -108,6 +108,7 @@ pub fn run_with_summary_hook(
 ) -> Result<VofSummary, VofError> {
     scene.validate()?;
     std::fs::create_dir_all(out_dir).map_err(|e| output::io_err(out_dir, e))?;
+    output::clear_run_outputs(out_dir)?;
     let wall = Instant::now();
     let mut sim = Simulation::new(scene)?;
     let mut rec = Recorder::new(scene, out_dir, &sim)?;
@@ -117,7 +118,7 @@ pub fn run_with_summary_hook(
     progress(0.0, end);
     while sim.t < end - 1e-12 {
         if stop() {
-            rec.finish()?;
+            rec.finish();
             return Err(VofError::Interrupted {
                 step: sim.step,
                 t: sim.t,
@@ -137,11 +138,11 @@ pub fn run_with_summary_hook(
             progress(before, end);
         }
     }
-    rec.finish()?;
+    rec.finish();
     let wall_time = wall.elapsed().as_secs_f64();
     let mut summary = summary::summarize(scene, &sim, rec, &totals, wall_time)?;
     hook(&mut summary, out_dir);
-    let json = serde_json::to_string_pretty(&summary).map_err(|e| VofError::Io(e.to_string()))?;
+    let json = serde_json::to_string_pretty(&summary).expect("the summary serialises");
     output::write_file(&out_dir.join("summary.json"), &json)?;
     Ok(summary)
 }

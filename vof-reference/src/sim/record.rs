@@ -124,7 +124,6 @@ impl<'a> Recorder<'a> {
             _ => self.front_row(t, c, mass, ke),
         };
         self.gauges_csv.line(&row)?;
-        self.gauges_csv.flush()?;
         if let Some(pc) = &mut self.pocket_csv {
             let a = gauges::air_pockets(&self.g, c, &sim.p, t, &mut self.labels);
             pc.line(&format!(
@@ -202,15 +201,10 @@ impl<'a> Recorder<'a> {
         Ok(())
     }
 
-    /// Flushes the CSV files and lists `vof.pvd` if snapshots were written.
-    pub(super) fn finish(&mut self) -> Result<(), VofError> {
-        self.gauges_csv.flush()?;
-        if let Some(pc) = self.pocket_csv.as_mut() {
-            pc.flush()?;
-        }
+    /// Lists `vof.pvd` if snapshots were written (the CSV rows are in their files already).
+    pub(super) fn finish(&mut self) {
         if !self.vtk.is_empty() {
             self.files.push("vof.pvd".into());
         }
-        Ok(())
     }
 }

@@ -37,6 +37,9 @@ pub struct Resolution {
 pub struct VofSummary {
     pub case: &'static str,
     pub method: &'static str,
+    /// `"completed"`: a VOF run writes its summary only when it reaches its end time (as the
+    /// SPH runner's `status`, so that a reader judges both folders alike).
+    pub status: &'static str,
     pub resolution: Resolution,
     /// Every scheme choice and parameter (the full scene plus the fixed choices).
     pub parameters: serde_json::Value,
@@ -116,7 +119,7 @@ fn parameters(
     profiles: &[f64],
     scheme_name: &str,
 ) -> Result<serde_json::Value, VofError> {
-    let mut params = serde_json::to_value(scene).map_err(|e| VofError::Io(e.to_string()))?;
+    let mut params = serde_json::to_value(scene).expect("the scene serialises");
     if let Some(o) = params.as_object_mut() {
         o.insert("profile_times".into(), serde_json::json!(profiles));
         o.insert(
@@ -163,6 +166,7 @@ pub(super) fn summarize(
     Ok(VofSummary {
         case: scene.case.name(),
         method: "vof",
+        status: "completed",
         resolution: Resolution {
             nx: g.nx,
             ny: g.ny,
