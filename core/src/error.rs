@@ -38,11 +38,19 @@ impl SceneError {
         reason: impl Into<String>,
     ) -> Self {
         SceneError::InvalidValue {
-            field: field.into(),
-            value: compact_numbers(&value.to_string()),
-            reason: reason.into(),
+            field: one_line_text(&field.into()),
+            value: one_line_text(&compact_numbers(&value.to_string())),
+            reason: one_line_text(&compact_numbers(&reason.into())),
         }
     }
+}
+
+/// `text` with its line breaks and tabs written as `\n`, `\r`, `\t`, so that a message
+/// stays on one line whatever value it quotes.
+pub fn one_line_text(text: &str) -> String {
+    text.replace('\n', "\\n")
+        .replace('\r', "\\r")
+        .replace('\t', "\\t")
 }
 
 /// `text` with every long number in it written to 3 significant digits (`1e300` rather than

@@ -182,6 +182,12 @@ pub fn request_stop() {
     STOP_REQUESTED.store(true, Ordering::SeqCst);
 }
 
+/// Withdraws a [`request_stop`], so that the next run of the process runs (a series that
+/// stops runs on purpose, such as the fuzz harness, starts each one afresh).
+pub fn clear_stop_request() {
+    STOP_REQUESTED.store(false, Ordering::SeqCst);
+}
+
 /// Whether [`request_stop`] was called.
 pub fn stop_requested() -> bool {
     STOP_REQUESTED.load(Ordering::SeqCst)

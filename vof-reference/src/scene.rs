@@ -318,6 +318,17 @@ fn invalid(field: &str, value: impl std::fmt::Display, why: &str) -> VofError {
     VofError::Invalid(format!("{field} = {value}: {why}"))
 }
 
+/// `x` with at most 4 decimals between 1e-3 and 1e5, else in scientific notation with 3
+/// digits (`0.04`, not `0.04000000000000001`).
+fn short_number(x: f64) -> String {
+    if x == 0.0 || (1e-3..1e5).contains(&x.abs()) {
+        let text = format!("{x:.4}");
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        format!("{x:.2e}")
+    }
+}
+
 fn check_pos(field: &str, v: f64) -> Result<(), VofError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
@@ -452,8 +463,10 @@ impl VofScene {
             ));
         }
         if self.water.is_empty() {
-            return Err(VofError::Invalid(
-                "water: the scene needs at least one water block".into(),
+            return Err(invalid(
+                "water",
+                "[]",
+                "the scene needs at least one water block",
             ));
         }
         let (w, h) = (self.tank.width, self.tank.height);
@@ -471,17 +484,30 @@ impl VofScene {
                         return Err(invalid(&format!("{field}.{c}"), v, "must be finite"));
                     }
                 }
+                let rectangle = format!(
+                    "x {}..{}, y {}..{}",
+                    short_number(r.x_min),
+                    short_number(r.x_max),
+                    short_number(r.y_min),
+                    short_number(r.y_max)
+                );
                 if r.x_max <= r.x_min || r.y_max <= r.y_min {
-                    return Err(VofError::Invalid(format!(
-                        "{field}: empty rectangle x {}..{}, y {}..{} (need min < max)",
-                        r.x_min, r.x_max, r.y_min, r.y_max
-                    )));
+                    return Err(invalid(
+                        &field,
+                        rectangle,
+                        "an empty rectangle (need min < max)",
+                    ));
                 }
                 if r.x_min < -tol || r.y_min < -tol || r.x_max > w + tol || r.y_max > h + tol {
-                    return Err(VofError::Invalid(format!(
-                        "{field}: rectangle x {}..{}, y {}..{} lies outside the tank 0..{w} x 0..{h}",
-                        r.x_min, r.x_max, r.y_min, r.y_max
-                    )));
+                    return Err(invalid(
+                        &field,
+                        rectangle,
+                        &format!(
+                            "lies outside the tank 0..{} x 0..{}",
+                            short_number(w),
+                            short_number(h)
+                        ),
+                    ));
                 }
             }
         }
@@ -504,9 +530,17 @@ impl VofScene {
             let ci = ((r.x_max / dx - 0.5).floor() - (r.x_min / dx - 0.5).ceil() + 1.0).max(0.0);
             let cj = ((r.y_max / dy - 0.5).floor() - (r.y_min / dy - 0.5).ceil() + 1.0).max(0.0);
             if ci * cj < 1.0 {
-                return Err(VofError::Invalid(format!(
-                    "obstacle[{k}]: covers no cell centre on the {nx}x{ny} grid (dx = {dx:.4e} m); refine the grid"
-                )));
+                return Err(invalid(
+                    &format!("obstacle[{k}]"),
+                    format!(
+                        "x {}..{}, y {}..{}",
+                        short_number(r.x_min),
+                        short_number(r.x_max),
+                        short_number(r.y_min),
+                        short_number(r.y_max)
+                    ),
+                    &format!("covers no cell centre on the {nx}x{ny} grid (dx = {dx:.4e} m); refine the grid"),
+                ));
             }
         }
         if (dx / dy).max(dy / dx) > 4.0 {

@@ -71,6 +71,7 @@ pub fn type_error(
             }
         }
     }
+    let message = crate::error::one_line_text(&crate::error::compact_numbers(&message));
     if path.is_empty() || path == "." {
         SceneError::Parse(message)
     } else {

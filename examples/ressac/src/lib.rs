@@ -8,9 +8,11 @@
 //! - [`validate`]: `ressac validate`, the run matrix of the three reference cases and its
 //!   report with plots;
 //! - [`stability`]: `ressac stability`, the stiff and extreme cases;
+//! - [`fuzz`]: `ressac fuzz`, structured fuzzing of scene files;
 //! - [`bench_case`]: the benchmark case of `benches/sph.rs` and `examples/step_scaling.rs`.
 
 pub mod bench_case;
+pub mod fuzz;
 pub mod lobovsky;
 pub mod metrics;
 pub mod run;

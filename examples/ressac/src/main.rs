@@ -98,6 +98,28 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Fuzz the scene files: mutated shipped scenes through parsing, validation and a few
+    /// steps; exits 1 when a case panics, hangs, writes NaN or is refused with a poor message.
+    Fuzz {
+        /// Number of cases.
+        #[arg(long, default_value_t = 10_000)]
+        cases: u64,
+        /// Seed of the generator.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Index of the first case (replay case K with `--first K --cases 1`).
+        #[arg(long, default_value_t = 0)]
+        first: u64,
+        /// Steps each accepted run takes before it is stopped.
+        #[arg(long, default_value_t = 3)]
+        steps: u64,
+        /// Folder of the scratch run folders and of the failing scenes.
+        #[arg(long)]
+        out: PathBuf,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
 }
 
 fn progress_bar(quiet: bool) -> ProgressBar {
@@ -215,8 +237,44 @@ fn stop_on_signals() {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    stop_on_signals();
+    // The fuzz harness stops its own runs after a few steps through the stop request; a
+    // signal there simply ends the process (its failures are written as they are found).
+    if !matches!(cli.command, Command::Fuzz { .. }) {
+        stop_on_signals();
+    }
     match cli.command {
+        Command::Fuzz {
+            cases,
+            seed,
+            first,
+            steps,
+            out,
+            quiet,
+        } => {
+            let mut options = ressac_examples::fuzz::FuzzOptions::new(cases, seed, &out);
+            options.first = first;
+            options.steps = steps;
+            let bar = progress_bar(quiet);
+            bar.set_length(cases);
+            let result =
+                ressac_examples::fuzz::fuzz(&options, &mut |done, _| bar.set_position(done));
+            bar.finish_and_clear();
+            match result {
+                Ok(report) => {
+                    print!("{}", report.text());
+                    if report.failures.is_empty() {
+                        ExitCode::SUCCESS
+                    } else {
+                        println!("failing scenes: {}", out.join("failures").display());
+                        ExitCode::from(1)
+                    }
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(2)
+                }
+            }
+        }
         Command::Lobovsky { runs } => {
             for dir in runs {
                 match ressac_examples::metrics::GaugeTable::read(&dir.join("gauges.csv")) {

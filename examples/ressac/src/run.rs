@@ -55,7 +55,7 @@ pub fn run_text(
         "sph" => run_sph(document, out, progress),
         "vof" => run_vof(document, out, progress),
         other => Err(CliError::Input(format!(
-            "scene field `method` = \"{other}\": unknown method (known: sph, vof)"
+            "scene field `method` = {other:?}: unknown method (known: sph, vof)"
         ))),
     }
 }
