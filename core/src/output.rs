@@ -10,6 +10,7 @@
 use crate::error::Error;
 use crate::gauges::SurfacePoint;
 use crate::particles::Particles;
+use crate::scene::{OutputSpec, VtkPrecision};
 use crate::summary::Summary;
 use crate::vector::Vector;
 use std::fs::File;
@@ -18,6 +19,7 @@ use std::path::{Path, PathBuf};
 use vtkio::model::{
     Attribute, Attributes, ByteOrder, DataSet, IOBuffer, PolyDataPiece, Version, VertexNumbers, Vtk,
 };
+use vtkio::xml::Compressor;
 
 /// Writer of one run folder.
 pub struct RunFolder {
@@ -111,14 +113,15 @@ impl RunFolder {
         write_atomically(&path, text.as_bytes())
     }
 
-    /// Writes one `.vtp` file of the series and rewrites `particles.pvd`.
+    /// Writes one `.vtp` file of the series (the output's fields, walls and precision) and
+    /// rewrites `particles.pvd`.
     pub fn vtk<V: Vector>(
         &mut self,
         t: f64,
         particles: &Particles<V>,
-        fields: &[String],
-        include_walls: bool,
+        output: &OutputSpec,
     ) -> Result<(), Error> {
+        let (fields, include_walls) = (&output.fields, output.include_walls);
         let name = format!("particles_{:05}.vtp", self.vtk_entries.len());
         let count = if include_walls {
             particles.len()
@@ -126,7 +129,11 @@ impl RunFolder {
             particles.fluid_count
         };
         let indices: Vec<usize> = (0..count).collect();
-        write_vtp(&self.dir.join(&name), particles, &indices, fields)?;
+        let file = VtpFile {
+            time: Some(t),
+            precision: output.precision,
+        };
+        write_vtp(&self.dir.join(&name), particles, &indices, fields, file)?;
         self.vtk_entries.push((t, name));
         let mut pvd = String::from(
             "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n",
@@ -142,30 +149,51 @@ impl RunFolder {
     }
 }
 
-/// Writes the particles `indices` with the named fields to a `.vtp` file.
+/// How a `.vtp` file is written beside its particles and fields.
+#[derive(Clone, Copy, Debug)]
+pub struct VtpFile {
+    /// The simulated time, written as the file's `TimeValue` field data (as ParaView reads
+    /// it), s.
+    pub time: Option<f64>,
+    /// Precision of the points and real fields.
+    pub precision: VtkPrecision,
+}
+
+/// zlib level of the `.vtp` files: 6 is zlib's default, nearly as small as 9 at a fraction
+/// of the time.
+const VTK_COMPRESSION_LEVEL: u32 = 6;
+
+/// Writes the particles `indices` with the named fields to a `.vtp` file: binary data
+/// compressed with zlib (VTK's `vtkZLibDataCompressor`), reals in the precision of `file`.
 pub fn write_vtp<V: Vector>(
     path: &Path,
     particles: &Particles<V>,
     indices: &[usize],
     fields: &[String],
+    file: VtpFile,
 ) -> Result<(), Error> {
-    let points: Vec<f64> = indices
-        .iter()
-        .flat_map(|&i| particles.position[i].to_array3())
-        .collect();
+    let reals = |values: Vec<f64>| match file.precision {
+        VtkPrecision::F64 => IOBuffer::F64(values),
+        VtkPrecision::F32 => IOBuffer::F32(values.into_iter().map(|x| x as f32).collect()),
+    };
+    let points = reals(
+        indices
+            .iter()
+            .flat_map(|&i| particles.position[i].to_array3())
+            .collect(),
+    );
     let mut vertices = Vec::with_capacity(indices.len() * 2);
     for k in 0..indices.len() as u32 {
         vertices.push(1);
         vertices.push(k);
     }
     let vector_field = |name: &str, data: &[V]| {
-        Attribute::vectors(name).with_data(IOBuffer::F64(
+        Attribute::vectors(name).with_data(reals(
             indices.iter().flat_map(|&i| data[i].to_array3()).collect(),
         ))
     };
     let scalar_field = |name: &str, data: &[f64]| {
-        Attribute::scalars(name, 1)
-            .with_data(IOBuffer::F64(indices.iter().map(|&i| data[i]).collect()))
+        Attribute::scalars(name, 1).with_data(reals(indices.iter().map(|&i| data[i]).collect()))
     };
     let mut point_data = Vec::new();
     for field in fields {
@@ -195,7 +223,7 @@ pub fn write_vtp<V: Vector>(
         });
     }
     let piece = PolyDataPiece {
-        points: IOBuffer::F64(points),
+        points,
         verts: Some(VertexNumbers::Legacy {
             num_cells: indices.len() as u32,
             vertices,
@@ -215,9 +243,28 @@ pub fn write_vtp<V: Vector>(
         data: DataSet::inline(piece),
         file_path: None,
     };
-    let mut bytes = Vec::new();
-    vtk.write_xml(&mut bytes).map_err(|e| Error::io(path, e))?;
-    write_atomically(path, &bytes)
+    let xml = vtk
+        .try_into_xml_format(Compressor::ZLib, VTK_COMPRESSION_LEVEL)
+        .map_err(|e| Error::io(path, e))?;
+    let mut text = xml.to_string();
+    if let Some(t) = file.time {
+        with_time_value(&mut text, t);
+    }
+    write_atomically(path, text.as_bytes())
+}
+
+/// Puts the simulated time `t` into a VTK XML text as the data set's `TimeValue` field data
+/// (VTK's name for it: ParaView shows it as the time of a file opened alone).
+fn with_time_value(text: &mut String, t: f64) {
+    if let Some(start) = text.find("<PolyData") {
+        if let Some(end) = text[start..].find('>') {
+            let at = start + end + 1;
+            text.insert_str(
+                at,
+                &format!("<FieldData><DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">{t:e}</DataArray></FieldData>"),
+            );
+        }
+    }
 }
 
 /// Reads back a VTK XML file (`.vtp`, `.vti`, …) whole, so that a caller can check that the

@@ -617,12 +617,7 @@ impl<V: Vector> DueOutputs<'_, V> {
         }
         if self.schedule.vtk_due(sim.time) {
             let output = &self.scene.output;
-            self.folder.vtk(
-                sim.time,
-                &sim.system.particles,
-                &output.fields,
-                output.include_walls,
-            )?;
+            self.folder.vtk(sim.time, &sim.system.particles, output)?;
             self.schedule.vtk_written += 1;
         }
         Ok(failure)
@@ -657,7 +652,17 @@ fn dump_neighbourhood<V: Vector>(
     .iter()
     .map(|s| s.to_string())
     .collect();
-    write_vtp(&dir.join("failure_neighbourhood.vtp"), p, &indices, &fields)
+    let file = crate::output::VtpFile {
+        time: Some(sim.time),
+        precision: crate::scene::VtkPrecision::F64,
+    };
+    write_vtp(
+        &dir.join("failure_neighbourhood.vtp"),
+        p,
+        &indices,
+        &fields,
+        file,
+    )
 }
 
 /// Peak resident memory of the process, bytes (Linux; 0 elsewhere).

@@ -20,6 +20,11 @@ use std::path::{Path, PathBuf};
 
 use crate::grid::Grid;
 use crate::VofError;
+use vtkio::model::{
+    Attribute, Attributes, ByteOrder, DataSet, Extent, IOBuffer, ImageDataPiece, Piece, Version,
+    Vtk,
+};
+use vtkio::xml::Compressor;
 
 /// The error of a failed write of `path`.
 pub(crate) fn io_err(path: &Path, e: std::io::Error) -> VofError {
@@ -107,59 +112,74 @@ pub(crate) fn opt(v: Option<f64>) -> String {
     v.map(|x| format!("{x:.6}")).unwrap_or_default()
 }
 
-/// Writes one `.vti` file.
+/// Writes one `.vti` file at time `t`: the cell fields (volume fraction, pressure, solid,
+/// velocity at the cell centres) as zlib-compressed binary Float32 (VTK's
+/// `vtkZLibDataCompressor`), with the time as the data set's `TimeValue` field data.
 pub(crate) fn write_vti(
     path: &Path,
+    t: f64,
     g: &Grid,
     c: &[f64],
     p: &[f64],
     u: &[f64],
     v: &[f64],
 ) -> Result<(), VofError> {
-    let mut s = String::with_capacity(g.cells() * 64);
-    let _ = writeln!(s, "<?xml version=\"1.0\"?>");
-    let _ = writeln!(
-        s,
-        "<VTKFile type=\"ImageData\" version=\"0.1\" byte_order=\"LittleEndian\">"
-    );
-    let _ = writeln!(
-        s,
-        "<ImageData WholeExtent=\"0 {} 0 {} 0 0\" Origin=\"0 0 0\" Spacing=\"{:e} {:e} 1\">",
-        g.nx, g.ny, g.dx, g.dy
-    );
-    let _ = writeln!(s, "<Piece Extent=\"0 {} 0 {} 0 0\">", g.nx, g.ny);
-    let _ = writeln!(
-        s,
-        "<CellData Scalars=\"volume_fraction\" Vectors=\"velocity\">"
-    );
-    let scalar = |s: &mut String, name: &str, f: &dyn Fn(usize) -> f64| {
-        let _ = writeln!(
-            s,
-            "<DataArray type=\"Float64\" Name=\"{name}\" format=\"ascii\">"
-        );
-        for k in 0..g.cells() {
-            let _ = write!(s, "{:.7e} ", f(k));
-        }
-        let _ = writeln!(s, "\n</DataArray>");
-    };
-    scalar(&mut s, "volume_fraction", &|k| c[k]);
-    scalar(&mut s, "pressure", &|k| p[k]);
-    scalar(&mut s, "solid", &|k| if g.solid[k] { 1.0 } else { 0.0 });
-    let _ = writeln!(
-        s,
-        "<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">"
-    );
+    let scalar =
+        |name: &str, values: Vec<f32>| Attribute::scalars(name, 1).with_data(IOBuffer::F32(values));
+    let mut velocity = Vec::with_capacity(3 * g.cells());
     for j in 0..g.ny {
         for i in 0..g.nx {
             let (uc, vc) = g.centre_velocity(u, v, i, j);
-            let _ = write!(s, "{uc:.7e} {vc:.7e} 0 ");
+            velocity.extend([uc as f32, vc as f32, 0.0]);
         }
     }
-    let _ = writeln!(
-        s,
-        "\n</DataArray>\n</CellData>\n</Piece>\n</ImageData>\n</VTKFile>"
-    );
-    write_file(path, &s)
+    let cells = vec![
+        scalar("volume_fraction", c.iter().map(|&x| x as f32).collect()),
+        scalar("pressure", p.iter().map(|&x| x as f32).collect()),
+        scalar(
+            "solid",
+            g.solid.iter().map(|&s| if s { 1.0 } else { 0.0 }).collect(),
+        ),
+        Attribute::vectors("velocity").with_data(IOBuffer::F32(velocity)),
+    ];
+    let extent = Extent::Ranges([0..=g.nx as i32, 0..=g.ny as i32, 0..=0]);
+    let vtk = Vtk {
+        version: Version::Auto,
+        title: "ressac VOF".into(),
+        byte_order: ByteOrder::LittleEndian,
+        data: DataSet::ImageData {
+            extent: extent.clone(),
+            origin: [0.0; 3],
+            spacing: [g.dx as f32, g.dy as f32, 1.0],
+            meta: None,
+            pieces: vec![Piece::Inline(Box::new(ImageDataPiece {
+                extent,
+                data: Attributes {
+                    point: Vec::new(),
+                    cell: cells,
+                },
+            }))],
+        },
+        file_path: None,
+    };
+    let xml = vtk
+        .try_into_xml_format(Compressor::ZLib, 6)
+        .map_err(|e| VofError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+    let mut text = xml.to_string();
+    // VTK's name for a data set's time; vtkio's model has no field data.
+    if let Some(at) = text
+        .find("<ImageData")
+        .and_then(|start| text[start..].find('>').map(|end| start + end + 1))
+    {
+        text.insert_str(
+            at,
+            &format!("<FieldData><DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">{t:e}</DataArray></FieldData>"),
+        );
+    }
+    write_file(path, &text)
 }
 
 /// Writes the `.pvd` collection listing `(time, file name)` pairs.

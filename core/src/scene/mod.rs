@@ -22,7 +22,9 @@ pub use crate::parameters::ResolvedParameters;
 pub use build::clone_via_json;
 pub use geometry::motion_reach;
 pub use overrides::{apply_override, one_line, parse_document};
-pub use schema::{Block, OutputSpec, Physics, Resolution, RunControl, Tank, VTK_FIELDS};
+pub use schema::{
+    Block, OutputSpec, Physics, Resolution, RunControl, Tank, VtkPrecision, VTK_FIELDS,
+};
 pub use size::{available_memory_bytes, SizeEstimate};
 
 use crate::eos::EquationOfState;

@@ -139,6 +139,21 @@ pub struct OutputSpec {
     /// comparisons with other runs.
     #[serde(default)]
     pub fluid_snapshots: bool,
+    /// Precision of the reals (points and fields) in the VTK files: `"f32"` (the default,
+    /// what ParaView renders in) or `"f64"` (for post-processing that needs every digit).
+    #[serde(default)]
+    pub precision: VtkPrecision,
+}
+
+/// Precision of the reals of the VTK files.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum VtkPrecision {
+    /// 32-bit floats (7 significant digits).
+    #[default]
+    F32,
+    /// 64-bit floats.
+    F64,
 }
 
 /// The VTK fields a scene may ask for.

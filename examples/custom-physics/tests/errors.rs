@@ -84,7 +84,7 @@ fn bad_plugin_parameters_name_the_field_and_the_value() {
     let cutoff = load_error(&text(), &["kernel.cutoff=1.0"]);
     contains_all(&cutoff, &["cutoff", "1"]);
     let background = load_error(&text(), &["eos.background_pressure=1e9"]);
-    contains_all(&background, &["eos.background_pressure", "1000000000"]);
+    contains_all(&background, &["eos.background_pressure", "1e9"]);
     let unknown = load_error(&text(), &["wall.stiffness=3.0"]);
     contains_all(&unknown, &["stiffness", "strength"]);
 }

@@ -119,3 +119,61 @@ fn a_probe_with_its_own_interval_writes_every_sample_and_agrees_with_the_gauge_r
         );
     }
 }
+
+/// The points of a `.vtp` file (vtkio's reading of it) and its text.
+fn read_points(path: &std::path::Path) -> (vtkio::model::IOBuffer, String) {
+    let vtk = vtkio::Vtk::import(path).unwrap();
+    let vtkio::model::DataSet::PolyData { pieces, .. } = vtk.data else {
+        panic!("{} is not poly data", path.display());
+    };
+    let vtkio::model::Piece::Inline(piece) = &pieces[0] else {
+        panic!("an inline piece");
+    };
+    let text = String::from_utf8_lossy(&std::fs::read(path).unwrap()).into_owned();
+    (piece.points.clone(), text)
+}
+
+#[test]
+fn vtk_files_are_compressed_float32_with_their_time_and_read_back() {
+    let dir = temp_dir("vtk-format");
+    let scene = load_scene(
+        &scenes().join("dam_break.toml"),
+        &[
+            "run.end_time=0.02".into(),
+            "output.vtk_interval=0.02".into(),
+        ],
+    )
+    .unwrap();
+    let outcome = run_scene(&scene, &dir, &mut |_| {}).unwrap();
+    let fluid = outcome.summary.resolution.fluid_particles;
+    let last = dir.join("particles_00001.vtp");
+    let (points, text) = read_points(&last);
+    assert!(matches!(&points, vtkio::model::IOBuffer::F32(p) if p.len() == 3 * fluid));
+    assert!(text.contains("compressor=\"vtkZLibDataCompressor\""));
+    assert!(text.contains("Name=\"TimeValue\""), "no time in the file");
+    assert!(text.contains(">2e-2</DataArray>"), "the time is not 0.02 s");
+    // At the scene's own spacing (3200 particles) the default fields (velocity, pressure,
+    // density) took 107 B per particle as inline base64 Float64; compressed Float32 takes
+    // less than a third of it.
+    let bytes = std::fs::metadata(&last).unwrap().len() as f64;
+    assert!(
+        bytes / (fluid as f64) < 107.0 / 3.0,
+        "{} B per particle",
+        bytes / fluid as f64
+    );
+
+    let dir = temp_dir("vtk-format-f64");
+    let scene = load_scene(
+        &scenes().join("dam_break.toml"),
+        &[
+            "resolution.spacing=0.0146".into(),
+            "run.end_time=0.05".into(),
+            "output.vtk_interval=0.05".into(),
+            "output.precision=\"f64\"".into(),
+        ],
+    )
+    .unwrap();
+    run_scene(&scene, &dir, &mut |_| {}).unwrap();
+    let (points, _) = read_points(&dir.join("particles_00001.vtp"));
+    assert!(matches!(points, vtkio::model::IOBuffer::F64(_)));
+}

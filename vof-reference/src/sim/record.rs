@@ -99,6 +99,7 @@ impl<'a> Recorder<'a> {
             let name = format!("vof_{:05}.vti", self.vtk_count);
             output::write_vti(
                 &self.out_dir.join(&name),
+                t,
                 &self.g,
                 &sim.c,
                 &sim.p,
