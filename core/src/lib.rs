@@ -15,8 +15,10 @@
 //! - [`motion::Motion`] and [`gauges::GaugePlugin`].
 //!
 //! Scene files name plugins by their `type` through typetag; a plugin defined in a user's
-//! crate registers itself the same way and is found by name once that crate is linked.
+//! crate registers itself the same way and is found by name once that crate is linked;
+//! [`catalogue`] lists them all with their parameters.
 
+pub mod catalogue;
 pub mod eos;
 pub mod error;
 pub mod force;

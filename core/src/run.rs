@@ -28,6 +28,8 @@ pub struct Progress {
     pub end_time: f64,
     /// Steps so far.
     pub step: u64,
+    /// The last time step, s.
+    pub dt: f64,
 }
 
 /// What a finished (or stopped) run reports.
@@ -425,6 +427,7 @@ fn drive<V: Vector>(
             time: sim.time,
             end_time: schedule.end,
             step: sim.step,
+            dt,
         });
     };
     let wall_time = started.elapsed();

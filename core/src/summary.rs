@@ -68,6 +68,45 @@ pub struct Summary {
     /// (empty otherwise).
     #[serde(default)]
     pub errors: CaseErrors,
+    /// What was run and by which program, to run it again.
+    #[serde(default)]
+    pub run_record: RunRecord,
+}
+
+/// What a run folder needs to be run again: the scene as run and the program that ran it.
+/// `ressac rerun DIR` reads it.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct RunRecord {
+    /// The scene as run (after every `--with` fragment and `--set` override), as TOML with
+    /// every default filled in.
+    pub scene: String,
+    /// The overrides as given (`key=value`, a fragment's keys first), already in `scene`.
+    pub overrides: Vec<String>,
+    /// The Ressac version (`CARGO_PKG_VERSION`).
+    pub version: String,
+    /// The git commit the program was built from, or "unknown".
+    pub commit: String,
+    /// Hardware threads of the machine (`run.threads` defaults to them).
+    pub machine_threads: usize,
+}
+
+impl RunRecord {
+    /// The record of a run of `scene` by this version of Ressac; the caller that read the
+    /// scene adds the overrides and, when its build knows it, the commit.
+    pub fn of(scene: &Scene) -> Self {
+        Self::new(toml::to_string(scene).unwrap_or_else(|e| format!("# not serialisable: {e}")))
+    }
+
+    /// The record of a run of the scene `scene` (TOML text) by this version of Ressac.
+    pub fn new(scene: String) -> Self {
+        Self {
+            scene,
+            overrides: Vec::new(),
+            version: env!("CARGO_PKG_VERSION").into(),
+            commit: "unknown".into(),
+            machine_threads: std::thread::available_parallelism().map_or(1, |n| n.get()),
+        }
+    }
 }
 
 /// Sustained density variation above which a run warns that its sound speed is too low.
@@ -153,6 +192,7 @@ impl Summary {
                 min_neighbours: system.last_stats.min_neighbours.1,
             },
             errors: Default::default(),
+            run_record: RunRecord::of(scene),
         }
     }
 }

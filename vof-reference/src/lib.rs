@@ -66,7 +66,7 @@ mod sim;
 pub use scene::{
     AdvectionScheme, Case, Fluids, Motion, MotionKind, Rect, Tank, Top, VofScene, WallCondition,
 };
-pub use sim::{run, run_with_summary_hook, Simulation, StepStats, VofSummary};
+pub use sim::{run, run_with_summary_hook, Progress, Simulation, StepStats, VofSummary};
 
 /// Everything that can go wrong in a VOF run.
 #[derive(Debug, thiserror::Error)]

@@ -79,6 +79,11 @@ impl SumOfSines {
     }
 }
 
+ressac_core::plugin_example!(
+    "SumOfSines",
+    "terms = [{ amplitude = 0.0075, frequency = 1.598 }, { amplitude = -0.0075, frequency = 1.307 }]\nend = 3.43"
+);
+
 #[typetag::serde(name = "SumOfSines")]
 impl Motion for SumOfSines {
     fn validate(&self, dimension: usize) -> Result<(), SceneError> {

@@ -113,6 +113,8 @@ impl Tabulated {
     }
 }
 
+ressac_core::plugin_example!("Tabulated", "file = \"motion.csv\"");
+
 #[typetag::serde(name = "Tabulated")]
 impl Motion for Tabulated {
     fn displacement(&self, t: f64) -> [f64; 3] {

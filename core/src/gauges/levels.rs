@@ -36,6 +36,7 @@ impl<V: Vector> Gauge<V> for SurfaceHeight {
     }
 }
 crate::gauge_plugin!(SurfaceHeight, "SurfaceHeight");
+crate::plugin_example!("SurfaceHeight", "name = \"h_left\"\nx = 0.0");
 
 /// Surge front on the floor: `max(x_i) + dx/2` over fluid particles lower than `max_height`
 /// above the floor (tank frame). Empty once the front has reached `stop_at` (the right wall).
@@ -78,6 +79,10 @@ impl<V: Vector> Gauge<V> for SurgeFront {
     }
 }
 crate::gauge_plugin!(SurgeFront, "SurgeFront");
+crate::plugin_example!(
+    "SurgeFront",
+    "name = \"x_front\"\nmax_height = 0.073\nstop_at = 0.584"
+);
 
 /// Front of the wave returning to the left after the surge hit the right wall:
 /// `min(x_i) − dx/2` over fluid particles moving left faster than `min_speed`, higher than
@@ -125,6 +130,10 @@ impl<V: Vector> Gauge<V> for ReturnFront {
     }
 }
 crate::gauge_plugin!(ReturnFront, "ReturnFront");
+crate::plugin_example!(
+    "ReturnFront",
+    "name = \"x_return\"\ntrigger_x = 0.57\nmin_speed = 0.3"
+);
 
 /// Roof contact: 1 when a fluid particle centre comes within `gap · dx` of the roof (tank
 /// frame), else 0. The default gap of 1.5 dx is the equilibrium distance of fluid from a wall
@@ -162,6 +171,7 @@ impl<V: Vector> Gauge<V> for RoofContact {
     }
 }
 crate::gauge_plugin!(RoofContact, "RoofContact");
+crate::plugin_example!("RoofContact", "name = \"roof_contact\"");
 
 /// Water depth at abscissa `x` as a wave probe measures it: the top of the water column that
 /// is connected to the floor, `y_top + dx/2`, over fluid particles with `|x_i − x| ≤ dx`
@@ -217,6 +227,7 @@ impl<V: Vector> Gauge<V> for WaterLevel {
     }
 }
 crate::gauge_plugin!(WaterLevel, "WaterLevel");
+crate::plugin_example!("WaterLevel", "name = \"H1\"\nx = 0.3");
 
 /// The top of the column of heights connected to the floor (see [`WaterLevel`]), `+ dx/2`;
 /// 0 when the lowest height is above `2 dx`.

@@ -130,3 +130,4 @@ impl<V: Vector> Gauge<V> for PressureProbe {
     }
 }
 crate::gauge_plugin!(PressureProbe, "PressureProbe");
+crate::plugin_example!("PressureProbe", "name = \"p_floor\"\nposition = [0.2, 0.0]");

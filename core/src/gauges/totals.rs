@@ -23,6 +23,7 @@ impl<V: Vector> Gauge<V> for MaxSpeed {
     }
 }
 crate::gauge_plugin!(MaxSpeed, "MaxSpeed");
+crate::plugin_example!("MaxSpeed", "name = \"max_speed\"");
 
 /// Total mass of the fluid particles, kg (kg/m in 2D).
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -41,6 +42,7 @@ impl<V: Vector> Gauge<V> for TotalMass {
     }
 }
 crate::gauge_plugin!(TotalMass, "TotalMass");
+crate::plugin_example!("TotalMass", "name = \"mass\"");
 
 /// Kinetic energy of the fluid in the laboratory frame, `Σ ½ m_i |v_i|²`, J (J/m in 2D).
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -60,3 +62,4 @@ impl<V: Vector> Gauge<V> for KineticEnergy {
     }
 }
 crate::gauge_plugin!(KineticEnergy, "KineticEnergy");
+crate::plugin_example!("KineticEnergy", "name = \"kinetic_energy\"");

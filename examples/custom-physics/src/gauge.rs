@@ -39,3 +39,4 @@ impl<V: Vector> Gauge<V> for WallClearance {
 }
 
 ressac_core::gauge_plugin!(WallClearance, "WallClearance");
+ressac_core::plugin_example!("WallClearance", "name = \"clearance\"");

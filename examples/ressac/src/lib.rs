@@ -5,20 +5,26 @@
 //! - [`scenes`]: the embedded scene files and scene fragments (Ressac's recommended plugin
 //!   set, `ressac run --with`);
 //! - [`metrics`]: error metrics against experiment and between runs;
+//! - [`progress`]: progress bars or lines, warnings and the closing summary of a run;
+//! - [`check`]: `ressac check`, a scene resolved and sized without running it;
 //! - [`validate`]: `ressac validate`, the run matrix of the three reference cases and its
 //!   report with plots;
 //! - [`stability`]: `ressac stability`, the stiff and extreme cases;
 //! - [`bench_case`]: the benchmark case of `benches/sph.rs` and `examples/step_scaling.rs`.
 
 pub mod bench_case;
+pub mod check;
 pub mod lobovsky;
 pub mod metrics;
+pub mod progress;
 pub mod run;
 pub mod scenes;
 pub mod stability;
 pub mod validate;
 
-pub use run::{create_output_dir, load_scene, read_summary, run_file, run_or_reuse, run_text};
+pub use run::{
+    create_output_dir, load_scene, read_summary, run_file, run_observed, run_or_reuse, run_text,
+};
 pub use scenes::recommended_set;
 
 use ressac_core::{Error, SceneError};

@@ -1,12 +1,13 @@
-//! `ressac`: run a scene file into a run folder (`run`), the validation matrix and its report
-//! (`validate`), the stability suite (`stability`).
+//! `ressac`: run a scene file into a run folder (`run`, `rerun`), the validation matrix and
+//! its report (`validate`), the stability suite (`stability`), the plugins this program knows
+//! (`plugins`) and a scene checked without running it (`check`).
 
-use clap::{Parser, Subcommand};
-use indicatif::MultiProgress;
-use indicatif::{ProgressBar, ProgressStyle};
+use clap::{Args, Parser, Subcommand};
+use ressac_examples::progress::{closing_summary, ProgressMode, RunDisplay, SeriesDisplay};
+use ressac_examples::run::{read_scene_file, recorded_scene};
 use ressac_examples::scenes::read_fragment;
 use ressac_examples::validate::{validate, Mode, ValidateOptions};
-use ressac_examples::{run_file, CliError};
+use ressac_examples::{run_observed, CliError};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -27,26 +28,31 @@ enum Command {
     Run {
         /// The scene file (TOML).
         scene: PathBuf,
-        /// Output folder.
-        #[arg(long)]
-        out: PathBuf,
-        /// Apply a scene fragment: a TOML file of scene tables, such as Ressac's
-        /// recommended plugin set `examples/scenes/sets/ressac.toml`. Its keys override the
-        /// scene's, in the order of the file, before any `--set` (repeatable, applied in
-        /// order).
-        #[arg(long = "with", value_name = "FILE")]
-        fragments: Vec<PathBuf>,
-        /// Override a scene value, e.g. `--set resolution.spacing=0.005` (repeatable; after
-        /// the fragments of `--with`).
+        #[command(flatten)]
+        settings: SceneSettings,
+        #[command(flatten)]
+        output: RunOutput,
+    },
+    /// Run again the run a folder records (the scene as run, from its `summary.json`) into
+    /// another folder; on one thread (`run.threads = 1`) it writes the same gauges.csv.
+    Rerun {
+        /// The run folder to reproduce.
+        dir: PathBuf,
+        /// Override a value of the recorded scene (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         overrides: Vec<String>,
-        /// Replace the run an existing output folder holds (its files are deleted first);
-        /// without it such a folder is refused.
-        #[arg(long)]
-        force: bool,
-        /// No progress bar.
-        #[arg(long)]
-        quiet: bool,
+        #[command(flatten)]
+        output: RunOutput,
+    },
+    /// List every plugin this program knows, by trait, with its parameters and defaults.
+    Plugins,
+    /// Check a scene without running it: print it with every default filled in, its
+    /// particle count, memory and time step.
+    Check {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        #[command(flatten)]
+        settings: SceneSettings,
     },
     /// Run the three reference cases with SPH and VOF at three resolutions and write
     /// `report.md` with SVG plots.
@@ -100,79 +106,45 @@ enum Command {
     },
 }
 
-fn progress_bar(quiet: bool) -> ProgressBar {
-    if quiet {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new(1000);
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {bar:40} {msg}")
-            .expect("template"),
-    );
-    bar
+/// A scene's fragments and overrides (`run`, `check`).
+#[derive(Args)]
+struct SceneSettings {
+    /// Apply a scene fragment: a TOML file of scene tables, such as Ressac's recommended
+    /// plugin set `examples/scenes/sets/ressac.toml`. Its keys override the scene's, in the
+    /// order of the file, before any `--set` (repeatable, applied in order).
+    #[arg(long = "with", value_name = "FILE")]
+    fragments: Vec<PathBuf>,
+    /// Override a scene value, e.g. `--set resolution.spacing=0.005` (repeatable; after the
+    /// fragments of `--with`).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    overrides: Vec<String>,
 }
 
-/// Sets a run bar to simulated time t of `end`.
-fn show_time(bar: &ProgressBar, t: f64, end: f64) {
-    bar.set_position((1000.0 * t / end) as u64);
-    let elapsed = bar.elapsed().as_secs_f64();
-    let left = if t > 0.0 && elapsed > 1.0 {
-        readable_duration(elapsed * (end - t).max(0.0) / t)
-    } else {
-        "?".into()
-    };
-    bar.set_message(format!("t = {t:.3} / {end} s (left ~{left})"));
-}
-
-/// A duration in the largest unit that keeps it readable (`42 s`, `3.5 min`, `2.1 h`,
-/// `12 days`, `3.2e4 years`).
-fn readable_duration(seconds: f64) -> String {
-    if seconds < 90.0 {
-        format!("{seconds:.0} s")
-    } else if seconds < 5400.0 {
-        format!("{:.1} min", seconds / 60.0)
-    } else if seconds < 2.0 * 86_400.0 {
-        format!("{:.1} h", seconds / 3600.0)
-    } else if seconds < 365.0 * 86_400.0 {
-        format!("{:.0} days", seconds / 86_400.0)
-    } else {
-        format!("{:.2e} years", seconds / (365.25 * 86_400.0))
-    }
-}
-
-/// Two bars for a series of runs: the series (`label` k/n) and the current run.
-struct SeriesBars {
-    series: ProgressBar,
-    run: ProgressBar,
-}
-
-impl SeriesBars {
-    fn new(label: &str, quiet: bool) -> Self {
-        let multi = MultiProgress::new();
-        if quiet {
-            multi.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+impl SceneSettings {
+    /// The fragments' keys, then the overrides, as `key=value` settings.
+    fn settings(self) -> Result<Vec<String>, CliError> {
+        let mut settings = Vec::new();
+        for fragment in &self.fragments {
+            settings.extend(read_fragment(fragment)?);
         }
-        let series = multi.add(ProgressBar::new(0));
-        series.set_style(
-            ProgressStyle::with_template(&format!(
-                "[{{elapsed_precise}}] {label} {{pos}}/{{len}} {{bar:30}} {{msg}}"
-            ))
-            .expect("template"),
-        );
-        let run = multi.add(progress_bar(quiet));
-        Self { series, run }
+        settings.extend(self.overrides);
+        Ok(settings)
     }
-    fn start(&self, k: usize, n: usize, name: String) {
-        self.series.set_length(n as u64);
-        self.series.set_position(k as u64);
-        self.series.set_message(name);
-        self.run.set_position(0);
-        self.run.reset_eta();
-    }
-    fn finish(&self) {
-        self.run.finish_and_clear();
-        self.series.finish_and_clear();
-    }
+}
+
+/// Where a run writes and what it shows (`run`, `rerun`).
+#[derive(Args)]
+struct RunOutput {
+    /// Output folder.
+    #[arg(long)]
+    out: PathBuf,
+    /// Replace the run an existing output folder holds (its files are deleted first);
+    /// without it such a folder is refused.
+    #[arg(long)]
+    force: bool,
+    /// No progress bar or progress lines (warnings and the closing summary remain).
+    #[arg(long)]
+    quiet: bool,
 }
 
 /// Prints the report path, or the error.
@@ -246,18 +218,17 @@ fn main() -> ExitCode {
             only,
             quiet,
         } => {
-            let bars = SeriesBars::new("cases", quiet);
-            let run_bar = bars.run.clone();
-            let mut update = move |t: f64, end: f64| show_time(&run_bar, t, end);
+            let mut display = SeriesDisplay::new("cases", ProgressMode::detect(quiet));
+            let mut update = display.run_progress();
             let result = ressac_examples::stability::stability(
                 quick,
                 reuse,
                 &only,
                 &out,
-                &mut |k, n, name| bars.start(k, n, name.to_string()),
+                &mut |k, n, name| display.start(k, n, name),
                 &mut update,
             );
-            bars.finish();
+            display.finish();
             report_outcome(result)
         }
         Command::Validate {
@@ -273,33 +244,65 @@ fn main() -> ExitCode {
             options.threads = threads;
             options.reuse = reuse;
             options.stability = !no_stability;
-            let bars = SeriesBars::new("runs", quiet);
-            let run_bar = bars.run.clone();
-            let mut update = move |t: f64, end: f64| show_time(&run_bar, t, end);
+            let mut display = SeriesDisplay::new("runs", ProgressMode::detect(quiet));
+            let mut update = display.run_progress();
             let result = validate(
                 &options,
                 &out,
-                &mut |k, n, name: &str| bars.start(k, n, name.to_string()),
+                &mut |k, n, name: &str| display.start(k, n, name),
                 &mut update,
             );
-            bars.finish();
+            display.finish();
             report_outcome(result)
         }
         Command::Run {
             scene,
-            out,
-            fragments,
-            overrides,
-            force,
-            quiet,
+            settings,
+            output,
         } => {
-            if let Err(message) = claim_output_folder(&out, force) {
-                eprintln!("error: {message}");
-                return ExitCode::from(2);
+            let scene = settings
+                .settings()
+                .and_then(|settings| Ok((read_scene_file(&scene)?, settings)));
+            match scene {
+                Ok((text, settings)) => run(&text, &settings, &output),
+                Err(e) => input_error(&e),
             }
-            run(&scene, &out, &fragments, overrides, quiet)
+        }
+        Command::Rerun {
+            dir,
+            overrides,
+            output,
+        } => match recorded_scene(&dir) {
+            Ok(text) => run(&text, &overrides, &output),
+            Err(e) => input_error(&e),
+        },
+        Command::Plugins => {
+            ressac_examples::link_plugins();
+            print!(
+                "{}",
+                ressac_core::catalogue::render(&ressac_core::catalogue::catalogue())
+            );
+            ExitCode::SUCCESS
+        }
+        Command::Check { scene, settings } => {
+            let report = settings.settings().and_then(|settings| {
+                ressac_examples::check::check_text(&read_scene_file(&scene)?, &settings)
+            });
+            match report {
+                Ok(report) => {
+                    print!("{report}");
+                    ExitCode::SUCCESS
+                }
+                Err(e) => input_error(&e),
+            }
         }
     }
+}
+
+/// Prints a bad-input error; exit code 2.
+fn input_error(e: &CliError) -> ExitCode {
+    eprintln!("error: {e}");
+    ExitCode::from(2)
 }
 
 /// An output folder that holds another run (its `gauges.csv` or `summary.json`) is refused,
@@ -327,33 +330,20 @@ fn claim_output_folder(out: &Path, force: bool) -> Result<(), String> {
     Ok(())
 }
 
-/// `ressac run`: the fragments' settings, then the `--set` overrides, over the scene file.
-fn run(
-    scene: &Path,
-    out: &Path,
-    fragments: &[PathBuf],
-    overrides: Vec<String>,
-    quiet: bool,
-) -> ExitCode {
-    let mut settings = Vec::new();
-    for fragment in fragments {
-        match read_fragment(fragment) {
-            Ok(fragment_settings) => settings.extend(fragment_settings),
-            Err(e) => {
-                eprintln!("error: {e}");
-                return ExitCode::from(2);
-            }
-        }
+/// `ressac run` and `ressac rerun`: the scene text with its settings (fragments' keys, then
+/// overrides) into the output folder, showing its progress; prints the closing summary.
+fn run(text: &str, settings: &[String], output: &RunOutput) -> ExitCode {
+    let out = &output.out;
+    if let Err(message) = claim_output_folder(out, output.force) {
+        eprintln!("error: {message}");
+        return ExitCode::from(2);
     }
-    settings.extend(overrides);
-    let bar = progress_bar(quiet);
-    let bar_handle = bar.clone();
-    let mut update = move |t: f64, end: f64| show_time(&bar_handle, t, end);
-    let result = run_file(scene, &settings, out, &mut update);
-    bar.finish_and_clear();
+    let mut display = RunDisplay::new(ProgressMode::detect(output.quiet));
+    let result = run_observed(text, settings, out, &mut display);
+    display.finish();
     match result {
         Ok(summary) => {
-            println!("{}", brief(&summary));
+            println!("{}", closing_summary(&summary, out));
             ExitCode::SUCCESS
         }
         Err(CliError::Input(message) | CliError::Output(message)) => {
@@ -384,25 +374,4 @@ fn kept_files(out: &Path) -> String {
     } else {
         kept.join(", ")
     }
-}
-
-/// A few lines from the summary.
-fn brief(summary: &serde_json::Value) -> String {
-    let get = |k: &str| summary.get(k).cloned().unwrap_or_default();
-    format!(
-        "{} ({}): {} steps in {:.1} s, {:.3e} particle-steps/s; mass error {:.2e}; errors {}",
-        get("scene")
-            .as_str()
-            .or(get("case").as_str())
-            .unwrap_or("?"),
-        get("method").as_str().unwrap_or("?"),
-        get("steps"),
-        get("wall_time_s").as_f64().unwrap_or(0.0),
-        get("particle_steps_per_second")
-            .as_f64()
-            .or(get("cell_steps_per_second").as_f64())
-            .unwrap_or(0.0),
-        get("mass_error").as_f64().unwrap_or(0.0),
-        get("errors"),
-    )
 }

@@ -10,7 +10,7 @@ use crate::CliError;
 use ressac_core::run::run_scene_with_summary_hook;
 use ressac_core::scene::document::{check_document, type_error};
 use ressac_core::scene::parse_document;
-use ressac_core::summary::CaseErrors;
+use ressac_core::summary::{CaseErrors, RunRecord};
 use ressac_core::Scene;
 use serde_json::Value;
 use std::path::Path;
@@ -21,9 +21,39 @@ pub fn load_scene(path: &Path, overrides: &[String]) -> Result<Scene, CliError> 
     Ok(Scene::from_toml(&read_scene_file(path)?, overrides)?)
 }
 
-fn read_scene_file(path: &Path) -> Result<String, CliError> {
+/// Reads a scene file (an unreadable file is bad input).
+pub fn read_scene_file(path: &Path) -> Result<String, CliError> {
     std::fs::read_to_string(path)
         .map_err(|e| CliError::Input(format!("scene file {}: {e}", path.display())))
+}
+
+/// Where a run is: what a progress bar or a progress line shows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunProgress {
+    /// Simulated time, s.
+    pub time: f64,
+    /// End time, s.
+    pub end_time: f64,
+    /// Steps so far.
+    pub step: u64,
+    /// The last time step, s.
+    pub dt: f64,
+}
+
+/// What a run tells the person who started it while it runs.
+pub trait RunObserver: Send {
+    /// Called after steps (SPH: every step; VOF: every gauge row).
+    fn progress(&mut self, progress: RunProgress);
+    /// A warning known before the run starts (the scene's); those raised by the run are in
+    /// its summary.
+    fn warning(&mut self, _message: &str) {}
+}
+
+/// A progress callback `(t, end_time)` observes a run (and ignores its warnings).
+impl<F: FnMut(f64, f64) + Send> RunObserver for F {
+    fn progress(&mut self, progress: RunProgress) {
+        self(progress.time, progress.end_time)
+    }
 }
 
 /// Runs a scene file into `out` and returns its summary (with the errors).
@@ -44,6 +74,49 @@ pub fn run_text(
     out: &Path,
     progress: &mut (dyn FnMut(f64, f64) + Send),
 ) -> Result<Value, CliError> {
+    let mut progress = progress;
+    run_observed(text, overrides, out, &mut progress)
+}
+
+/// [`run_text`] reporting to `observer`.
+pub fn run_observed(
+    text: &str,
+    overrides: &[String],
+    out: &Path,
+    observer: &mut dyn RunObserver,
+) -> Result<Value, CliError> {
+    match load_text(text, overrides)? {
+        LoadedScene::Sph(scene) => run_sph(&scene, overrides, out, observer),
+        LoadedScene::Vof(scene) => run_vof(&scene, overrides, out, observer),
+    }
+}
+
+/// A scene read and checked, of either solver.
+pub enum LoadedScene {
+    /// `method = "sph"` (the default).
+    Sph(Box<Scene>),
+    /// `method = "vof"`.
+    Vof(Box<ressac_vof::VofScene>),
+}
+
+impl LoadedScene {
+    /// The scene as TOML with every default filled in: what `ressac check` prints and a
+    /// run's `summary.json` records.
+    pub fn resolved_toml(&self) -> String {
+        match self {
+            LoadedScene::Sph(scene) => scene_toml(scene),
+            LoadedScene::Vof(scene) => scene_toml(scene),
+        }
+    }
+}
+
+fn scene_toml(scene: &impl serde::Serialize) -> String {
+    toml::to_string(scene).unwrap_or_else(|e| format!("# not serialisable: {e}"))
+}
+
+/// Reads a scene given as TOML text with `key=value` overrides and checks it, SPH or VOF
+/// from its `method`, without building anything.
+pub fn load_text(text: &str, overrides: &[String]) -> Result<LoadedScene, CliError> {
     crate::link_plugins();
     let document = parse_document(text, overrides)?;
     let method = document
@@ -52,29 +125,81 @@ pub fn run_text(
         .unwrap_or("sph")
         .to_string();
     match method.as_str() {
-        "sph" => run_sph(document, out, progress),
-        "vof" => run_vof(document, out, progress),
+        "sph" => Ok(LoadedScene::Sph(Box::new(Scene::from_document(document)?))),
+        "vof" => {
+            check_document(&document, &VOF_TABLES)?;
+            let scene: ressac_vof::VofScene = serde_path_to_error::deserialize(document.clone())
+                .map_err(|e| CliError::from(type_error(&document, &e)))?;
+            scene
+                .validate()
+                .map_err(|e| CliError::Input(e.to_string()))?;
+            Ok(LoadedScene::Vof(Box::new(scene)))
+        }
         other => Err(CliError::Input(format!(
             "scene field `method` = \"{other}\": unknown method (known: sph, vof)"
         ))),
     }
 }
 
+/// Reads a scene file with overrides and checks it (see [`load_text`]).
+pub fn load_file(path: &Path, overrides: &[String]) -> Result<LoadedScene, CliError> {
+    load_text(&read_scene_file(path)?, overrides)
+}
+
+/// The record of a run of `scene_toml` with `overrides` by this program.
+fn run_record(scene_toml: String, overrides: &[String]) -> RunRecord {
+    RunRecord {
+        overrides: overrides.to_vec(),
+        commit: env!("RESSAC_COMMIT").into(),
+        ..RunRecord::new(scene_toml)
+    }
+}
+
+/// The scene that `summary.json` in `dir` records as run (its `run_record.scene`).
+pub fn recorded_scene(dir: &Path) -> Result<String, CliError> {
+    let summary = read_summary(dir)?;
+    summary
+        .get("run_record")
+        .and_then(|r| r.get("scene"))
+        .and_then(Value::as_str)
+        .map(str::to_string)
+        .ok_or_else(|| {
+            CliError::Input(format!(
+                "{}: no run_record.scene (a summary written before Ressac recorded its scenes)",
+                dir.join("summary.json").display()
+            ))
+        })
+}
+
 fn run_sph(
-    document: toml::Value,
+    scene: &Scene,
+    overrides: &[String],
     out: &Path,
-    progress: &mut (dyn FnMut(f64, f64) + Send),
+    observer: &mut dyn RunObserver,
 ) -> Result<Value, CliError> {
-    let scene = Scene::from_document(document)?;
-    let reference = sph_case_reference(&scene);
+    for warning in scene.warnings() {
+        observer.warning(&warning);
+    }
+    let reference = sph_case_reference(scene);
     let mut errors_unreadable = None;
     let outcome = run_scene_with_summary_hook(
-        &scene,
+        scene,
         out,
-        &mut |p| progress(p.time, p.end_time),
-        &mut |summary, dir| match errors_of(dir, reference.as_ref()) {
-            Ok(errors) => summary.errors = errors,
-            Err(e) => errors_unreadable = Some(e),
+        &mut |p| {
+            observer.progress(RunProgress {
+                time: p.time,
+                end_time: p.end_time,
+                step: p.step,
+                dt: p.dt,
+            })
+        },
+        &mut |summary, dir| {
+            summary.run_record =
+                run_record(std::mem::take(&mut summary.run_record.scene), overrides);
+            match errors_of(dir, reference.as_ref()) {
+                Ok(errors) => summary.errors = errors,
+                Err(e) => errors_unreadable = Some(e),
+            }
         },
     )?;
     if let Some(e) = errors_unreadable {
@@ -93,25 +218,29 @@ fn run_sph(
 const VOF_TABLES: [&str; 5] = ["tank", "fluids", "water.*", "obstacle.*", "motion"];
 
 fn run_vof(
-    document: toml::Value,
+    scene: &ressac_vof::VofScene,
+    overrides: &[String],
     out: &Path,
-    progress: &mut (dyn FnMut(f64, f64) + Send),
+    observer: &mut dyn RunObserver,
 ) -> Result<Value, CliError> {
-    check_document(&document, &VOF_TABLES)?;
-    let scene: ressac_vof::VofScene = serde_path_to_error::deserialize(document.clone())
-        .map_err(|e| CliError::from(type_error(&document, &e)))?;
-    scene
-        .validate()
-        .map_err(|e| CliError::Input(e.to_string()))?;
     let reference = scene.water.first().map(|w| CaseReference {
         case: scene.case.name().to_string(),
         column_width: w.x_max - w.x_min,
         tank_width: scene.obstacle.first().map_or(scene.tank.width, |o| o.x_min),
         gravity: scene.fluids.gravity.abs(),
     });
-    let mut vof_progress = |t: f64, end: f64| progress(t, end);
+    let record = run_record(scene_toml(scene), overrides);
+    let mut vof_progress = |p: ressac_vof::Progress| {
+        observer.progress(RunProgress {
+            time: p.time,
+            end_time: p.end_time,
+            step: p.step as u64,
+            dt: p.dt,
+        })
+    };
     let mut error_failure = None;
     let mut add_errors = |summary: &mut ressac_vof::VofSummary, dir: &Path| {
+        summary.run_record = serde_json::to_value(&record).expect("the record serialises");
         if reference.is_some() {
             match errors_of(dir, reference.as_ref()) {
                 Ok(errors) => {
@@ -122,7 +251,7 @@ fn run_vof(
         }
     };
     let summary = ressac_vof::run_with_summary_hook(
-        &scene,
+        scene,
         out,
         &mut vof_progress,
         &mut add_errors,

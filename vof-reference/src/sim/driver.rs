@@ -92,17 +92,36 @@ pub fn run(
     out_dir: &Path,
     progress: &mut dyn FnMut(f64, f64),
 ) -> Result<VofSummary, VofError> {
-    run_with_summary_hook(scene, out_dir, progress, &mut |_, _| {}, &|| false)
+    run_with_summary_hook(
+        scene,
+        out_dir,
+        &mut |p| progress(p.time, p.end_time),
+        &mut |_, _| {},
+        &|| false,
+    )
 }
 
-/// [`run`], with `hook` called on the finished summary (and the output folder, whose gauge
+/// Where a run is, reported at every gauge row.
+#[derive(Clone, Copy, Debug)]
+pub struct Progress {
+    /// Simulated time, s.
+    pub time: f64,
+    /// End time, s.
+    pub end_time: f64,
+    /// Steps so far.
+    pub step: usize,
+    /// The last time step, s.
+    pub dt: f64,
+}
+
+/// [`run`] reporting a [`Progress`] at every gauge row, with `hook` called on the finished summary (and the output folder, whose gauge
 /// files are complete) before `summary.json` is written, so a caller can add what it
 /// computes from the output (for example errors against experiment) in one write; the run
 /// stops with [`VofError::Interrupted`] at the first step where `stop()` is true.
 pub fn run_with_summary_hook(
     scene: &VofScene,
     out_dir: &Path,
-    progress: &mut dyn FnMut(f64, f64),
+    progress: &mut dyn FnMut(Progress),
     hook: &mut dyn FnMut(&mut VofSummary, &Path),
     stop: &dyn Fn() -> bool,
 ) -> Result<VofSummary, VofError> {
@@ -115,7 +134,12 @@ pub fn run_with_summary_hook(
     let end = scene.end_time;
     let mut totals = StepTotals::new();
     rec.observe(&sim)?;
-    progress(0.0, end);
+    progress(Progress {
+        time: 0.0,
+        end_time: end,
+        step: 0,
+        dt: 0.0,
+    });
     while sim.t < end - 1e-12 {
         if stop() {
             rec.finish();
@@ -135,7 +159,12 @@ pub fn run_with_summary_hook(
         let before = sim.t;
         rec.observe(&sim)?;
         if is_event(before, scene.gauge_interval) {
-            progress(before, end);
+            progress(Progress {
+                time: before,
+                end_time: end,
+                step: sim.step,
+                dt,
+            });
         }
     }
     rec.finish();

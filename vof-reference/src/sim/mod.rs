@@ -24,7 +24,7 @@ mod record;
 mod step;
 mod summary;
 
-pub use driver::{run, run_with_summary_hook};
+pub use driver::{run, run_with_summary_hook, Progress};
 pub use summary::VofSummary;
 
 /// The tank law X(t) = A (sin 2π f1 t − sin 2π f2 t) on [0, t_stop], with X' and X''.

@@ -77,6 +77,10 @@ pub struct VofSummary {
     /// [`run_with_summary_hook`](crate::run_with_summary_hook)); this crate computes none.
     #[serde(skip_serializing_if = "serde_json::Value::is_null")]
     pub errors: serde_json::Value,
+    /// What was run and by which program (the scene as run, the overrides, the version),
+    /// filled in by the caller's summary hook, which knows them.
+    #[serde(skip_serializing_if = "serde_json::Value::is_null")]
+    pub run_record: serde_json::Value,
 }
 
 fn gauge_definitions(scene: &VofScene) -> serde_json::Value {
@@ -205,5 +209,6 @@ pub(super) fn summarize(
         gauge_definitions: gauge_definitions(scene),
         files: rec.files,
         errors: serde_json::Value::Null,
+        run_record: serde_json::Value::Null,
     })
 }

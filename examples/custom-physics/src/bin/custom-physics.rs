@@ -1,7 +1,8 @@
 //! Runs a scene of this crate (default `scenes/custom.toml`) and prints what the plugins did.
 //!
 //! `custom-physics [scene.toml] [--out DIR] [--set key=value]...` (the run folder defaults to
-//! `ressac-custom-physics` in the system's temporary folder).
+//! `ressac-custom-physics` in the system's temporary folder); `custom-physics plugins` lists
+//! the plugins this program knows, this crate's beside Ressac's, as `ressac plugins` does.
 
 use ressac_core::integrator::OdeSystem;
 use ressac_core::Vector;
@@ -20,6 +21,15 @@ fn main() -> ExitCode {
             "--set" => overrides.extend(args.next()),
             "-h" | "--help" => {
                 println!("custom-physics [scene.toml] [--out DIR] [--set key=value]...");
+                println!("custom-physics plugins");
+                return ExitCode::SUCCESS;
+            }
+            "plugins" => {
+                ressac_custom_physics::link();
+                print!(
+                    "{}",
+                    ressac_core::catalogue::render(&ressac_core::catalogue::catalogue())
+                );
                 return ExitCode::SUCCESS;
             }
             _ => scene = PathBuf::from(arg),
