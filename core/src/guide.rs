@@ -100,8 +100,11 @@
 //! of whose items is used, and its registrations with it, so each plugin crate offers an
 //! empty `pub fn link() {}` (`ressac_kernels::link()`, `ressac_eos::link()`,
 //! `ressac_integrators::link()`, `ressac_boundaries::link()`) to call once before reading a
-//! scene. Naming a plugin that is not registered stops the scene with a one-line error that
-//! lists the registered names:
+//! scene. [`catalogue::catalogue`](crate::catalogue::catalogue) lists every registered name
+//! with its parameters and defaults (`ressac plugins`); a plugin with required parameters
+//! adds an example of them with one line, `ressac_core::plugin_example!("MyGauge", "name =
+//! \"g\"\nx = 0.1");`, so the listing shows their types. Naming a plugin that is not
+//! registered stops the scene with a one-line error that lists the registered names:
 //!
 //! ```
 //! use ressac_core::Scene;
