@@ -63,8 +63,8 @@ const SPH: &[&str] = &[
 #[test]
 fn an_sph_vtp_file_that_cannot_be_written_is_an_io_error_and_leaves_no_part_of_it() {
     let dir = temp_dir("write-error-sph-vtp");
-    // 16 KiB: below one .vtp file (22 KB) of this resolution.
-    let (code, stderr) = run_limited("dam_break.toml", SPH, &dir, 32);
+    // 2 KiB: below the first .vtp file (3.5 KB compressed) of this resolution.
+    let (code, stderr) = run_limited("dam_break.toml", SPH, &dir, 4);
     assert_write_error(code, &stderr, &dir, "particles_00000.vtp");
     assert_folder_whole(&dir, false);
     assert!(!file_names(&dir).iter().any(|n| n.ends_with(".vtp")));
@@ -99,8 +99,8 @@ fn a_vof_vti_file_that_cannot_be_written_is_an_io_error_not_a_run_stop() {
     let dir = temp_dir("write-error-vof-vti");
     let mut overrides = VOF.to_vec();
     overrides.push("end_time=0.1");
-    // 16 KiB: below one .vti file (16.5 KB) of this grid.
-    let (code, stderr) = run_limited("vof_dam_break.toml", &overrides, &dir, 32);
+    // 1 KiB: below the first .vti file (2.5 KB compressed) of this grid.
+    let (code, stderr) = run_limited("vof_dam_break.toml", &overrides, &dir, 2);
     assert_write_error(code, &stderr, &dir, "vof_00000.vti");
     assert_folder_whole(&dir, false);
     assert!(!file_names(&dir).iter().any(|n| n.ends_with(".vti")));
