@@ -80,7 +80,9 @@ enum Command {
         /// Run folders of `examples/scenes/lobovsky_dam_break.toml`.
         runs: Vec<PathBuf>,
     },
-    /// Run the stiff and extreme cases and write `stability.md`.
+    /// Run the stiff and extreme cases, check each against its criterion and write
+    /// `stability.md` and `stability.json` (rewritten as cases finish); exits with 1 when a
+    /// case fails its criterion.
     Stability {
         /// Output folder.
         #[arg(long)]
@@ -171,6 +173,9 @@ fn report_outcome(result: Result<PathBuf, CliError>) -> ExitCode {
     }
 }
 
+/// Exit code of `ressac stability` when a case fails its criterion.
+const STABILITY_FAILED_EXIT: u8 = 1;
+
 /// Exit code of a run stopped by SIGINT or SIGTERM (128 + SIGINT, as shells report it).
 const INTERRUPTED_EXIT: u8 = 130;
 
@@ -236,7 +241,27 @@ fn main() -> ExitCode {
                 &mut update,
             );
             bars.finish();
-            report_outcome(result)
+            match result {
+                Ok(outcome) if outcome.failed.is_empty() => {
+                    println!(
+                        "report: {} ({} cases, all pass)",
+                        outcome.report.display(),
+                        outcome.cases
+                    );
+                    ExitCode::SUCCESS
+                }
+                Ok(outcome) => {
+                    println!("report: {}", outcome.report.display());
+                    eprintln!(
+                        "error: {} of {} cases failed their criterion: {}",
+                        outcome.failed.len(),
+                        outcome.cases,
+                        outcome.failed.join(", ")
+                    );
+                    ExitCode::from(STABILITY_FAILED_EXIT)
+                }
+                Err(e) => report_outcome(Err(e)),
+            }
         }
         Command::Validate {
             quick: _,
