@@ -1213,7 +1213,10 @@ fn run_suite(
         ) {
             Ok(result) => result,
             Err(e) => {
-                let note = format!("interrupted during `{}`: {e}", c.name);
+                let note = match &e {
+                    CliError::Interrupted(_) => format!("interrupted during `{}`", c.name),
+                    _ => format!("stopped by an error during `{}`: {e}", c.name),
+                };
                 let table = report_table(&rows, list.len(), Some(&note));
                 write_report(out, title, &table, &rows, list.len(), Some(&note))?;
                 return Err(e);
@@ -1282,17 +1285,22 @@ fn report_table(rows: &[Row], planned: usize, interrupted: Option<&str>) -> Stri
             md,
             "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             r.name,
-            r.purpose,
-            r.criterion,
+            cell(r.purpose),
+            cell(&r.criterion),
             if r.verdict.pass { "pass" } else { "**FAIL**" },
-            r.verdict.measured().replace('|', "/"),
+            cell(&r.verdict.measured()),
             get("/diagnostics/max_density_variation"),
             get("/diagnostics/energy_drift"),
             get("/wall_time_s"),
-            warnings.replace('|', "/")
+            cell(&warnings)
         );
     }
     md
+}
+
+/// Text for a Markdown table cell: `|` escaped, on one line.
+fn cell(text: &str) -> String {
+    text.replace('|', "\\|").replace('\n', " ")
 }
 
 /// Writes `out/stability.md` (title and table) and `out/stability.json`.
