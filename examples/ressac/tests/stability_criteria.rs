@@ -371,3 +371,27 @@ fn a_one_case_suite_writes_its_verdict_and_its_report() {
     assert_eq!(json["cases"][0]["verdict"], "pass");
     assert_eq!(json["cases"][0]["checks"][0]["pass"], true);
 }
+
+#[test]
+fn the_command_exits_non_zero_when_a_case_fails_its_criterion() {
+    let dir = temp_dir("stability-exit");
+    let run = |case: &str| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_ressac"))
+            .args(["stability", "--quick", "--quiet", "--only", case, "--out"])
+            .arg(dir.join(case))
+            .output()
+            .expect("ressac runs")
+    };
+    // Stops at step 8 with the diagnosis its criterion names: pass, exit 0.
+    let pass = run("time_step_twice_cfl");
+    assert_eq!(pass.status.code(), Some(0), "{pass:?}");
+    // Shifting alone does not damp the acoustic noise (sustained density variation 7 %
+    // against 2 %): FAIL, exit 1, named on stderr.
+    let fail = run("no_stabilisation_plus_shifting");
+    assert_eq!(fail.status.code(), Some(1), "{fail:?}");
+    let stderr = String::from_utf8_lossy(&fail.stderr);
+    assert!(
+        stderr.contains("1 of 1 cases failed their criterion: no_stabilisation_plus_shifting"),
+        "{stderr}"
+    );
+}
