@@ -26,6 +26,7 @@ pub use motions::sum_of_sines::{Sinusoid, SumOfSines};
 pub use motions::tabulated::{Tabulated, TabulatedFile};
 pub use walls::dynamic_boundary::DynamicBoundary;
 pub use walls::generalised_wall::GeneralisedWall;
+pub use walls::modified_dynamic_boundary::ModifiedDynamicBoundary;
 pub use walls::repulsive_wall::RepulsiveWall;
 
 /// Forces the linker to keep this crate's plugin registrations.

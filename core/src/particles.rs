@@ -49,6 +49,10 @@ pub struct Particles<V: Vector> {
     /// Velocity of boundary particles in the viscous term, when the wall model sets one
     /// apart from the wall velocity (no-slip extrapolation; empty otherwise).
     pub viscous_velocity: Vec<V>,
+    /// From each boundary particle to its ghost node, its mirror image across the wall's
+    /// surface into the fluid (for wall models that extrapolate from there, such as mDBC;
+    /// empty otherwise). The tank and obstacles only translate, so it is constant.
+    pub ghost_offset: Vec<V>,
     scratch: SortScratch<V>,
 }
 
@@ -154,9 +158,12 @@ impl<V: Vector> Particles<V> {
                 permute_vec(
                     &mut self.viscous_velocity,
                     &mut s.viscous_velocity,
-                    local,
+                    local.clone(),
                     order,
                 );
+            }
+            if !self.ghost_offset.is_empty() {
+                permute_vec(&mut self.ghost_offset, &mut s.ghost_offset, local, order);
             }
         }
     }
@@ -272,6 +279,7 @@ struct SortScratch<V: Vector> {
     body: Vec<u16>,
     anchor: Vec<V>,
     viscous_velocity: Vec<V>,
+    ghost_offset: Vec<V>,
 }
 
 /// Smallest number of values per rayon task in the sort (cell indices, gathers). Below two

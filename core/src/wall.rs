@@ -44,8 +44,13 @@ pub struct WallPrepare<'a, V: Vector> {
     pub body_acceleration: V,
     /// Kernel `W(r)`.
     pub kernel: &'a (dyn Fn(f64) -> f64 + Sync),
+    /// Kernel gradient factor `F(r)`, with `∇_i W_ij = F(r) (x_i − x_j)`.
+    pub kernel_gradient: &'a (dyn Fn(f64) -> f64 + Sync),
     /// Kernel support radius.
     pub support_radius: f64,
+    /// From each boundary particle to its ghost node (empty unless the model asked for them
+    /// with [`WallModel::needs_ghost_nodes`]).
+    pub ghost_offset: &'a [V],
 }
 
 /// What a wall model may read to add forces after the interaction pass.
@@ -92,6 +97,11 @@ pub trait WallModel<V: Vector>: Send + Sync {
     /// Whether the model sets a viscous-term velocity of wall particles apart from their
     /// wall velocity (the array is allocated only then).
     fn needs_viscous_velocity(&self) -> bool {
+        false
+    }
+    /// Whether the model reads each boundary particle's ghost node, its mirror image across
+    /// the wall's surface into the fluid ([`WallPrepare::ghost_offset`]).
+    fn needs_ghost_nodes(&self) -> bool {
         false
     }
     /// Sets boundary pressure, density and velocity before the interaction pass. Fluid

@@ -2,4 +2,5 @@
 
 pub mod dynamic_boundary;
 pub mod generalised_wall;
+pub mod modified_dynamic_boundary;
 pub mod repulsive_wall;

@@ -90,6 +90,9 @@ impl Scene {
             &*eos,
             motion.is_some() && self.tank.frame == MotionFrame::MovingWalls,
         );
+        if wall.needs_ghost_nodes() {
+            particles.ghost_offset = self.ghost_offsets(&particles);
+        }
         // The fluid starts at rest in the laboratory: in the tank frame its relative velocity
         // is −X'(0⁺); with moving walls the whole tank (walls, obstacles, fluid) starts at X(0).
         let nf = particles.fluid_count;

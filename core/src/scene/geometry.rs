@@ -113,6 +113,58 @@ impl Scene {
     }
 }
 
+impl Scene {
+    /// From each boundary particle (as generated, before any motion) to its ghost node: its
+    /// mirror image through the nearest point of the wall's surface. A tank wall particle is
+    /// mirrored through the nearest point of the tank's inner box (a corner particle through
+    /// the corner, as English et al. 2021 do); an obstacle particle through the nearest face
+    /// of its box that is open to the fluid (faces on the tank's walls are not).
+    pub fn ghost_offsets<V: Vector>(&self, particles: &Particles<V>) -> Vec<V> {
+        let d = V::DIM;
+        let size = &self.tank.size;
+        let tolerance = 1e-9 * size.iter().cloned().fold(0.0, f64::max);
+        (particles.fluid_count..particles.len())
+            .map(|b| {
+                let x = particles.position[b];
+                let body = particles.body[b];
+                if body == 0 {
+                    let nearest = V::from_fn(|a| x.component(a).clamp(0.0, size[a]));
+                    return (nearest - x) * 2.0;
+                }
+                let block = &self.obstacles[body as usize - 1];
+                let mut best = (f64::INFINITY, V::ZERO);
+                for (a, ((&low, &high), &tank)) in block
+                    .min
+                    .iter()
+                    .zip(&block.max)
+                    .zip(size)
+                    .enumerate()
+                    .take(d)
+                {
+                    let c = x.component(a);
+                    let faces = [
+                        (low, c - low, low <= tolerance),
+                        (high, high - c, high >= tank - tolerance),
+                    ];
+                    for (face, distance, on_tank_wall) in faces {
+                        if !on_tank_wall && distance < best.0 {
+                            let offset = V::from_fn(|k| {
+                                if k == a {
+                                    2.0 * (face - x.component(a))
+                                } else {
+                                    0.0
+                                }
+                            });
+                            best = (distance, offset);
+                        }
+                    }
+                }
+                best.1
+            })
+            .collect()
+    }
+}
+
 /// A lattice that fills the box exactly: `round(extent / dx)` points per axis at the
 /// spacing `extent / count` (within a few per cent of dx), so a water block has exactly
 /// its depth. Returns the cell volume.

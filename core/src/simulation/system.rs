@@ -240,6 +240,7 @@ impl<V: Vector> OdeSystem for SphSystem<V> {
         }
         let force = &*self.force;
         let kernel = |r: f64| force.kernel_value(r);
+        let kernel_gradient = |r: f64| force.kernel_gradient_factor(r);
         {
             let p = &mut self.particles;
             let mut prepare = WallPrepare {
@@ -257,7 +258,9 @@ impl<V: Vector> OdeSystem for SphSystem<V> {
                 eos: &*self.eos,
                 body_acceleration,
                 kernel: &kernel,
+                kernel_gradient: &kernel_gradient,
                 support_radius: force.support_radius(),
+                ghost_offset: &p.ghost_offset,
             };
             self.wall.prepare(&mut prepare);
         }

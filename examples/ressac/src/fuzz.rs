@@ -272,7 +272,7 @@ fn node_mut<'a>(value: &'a mut toml::Value, path: &[Step]) -> Option<&'a mut tom
 
 /// Plugin and choice names a mutation may swap in (valid ones, so that the rest of the
 /// table is checked against another plugin's fields) and a bogus one.
-const NAMES: [&str; 22] = [
+const NAMES: [&str; 23] = [
     "CubicSpline",
     "QuinticSpline",
     "WendlandC2",
@@ -282,6 +282,7 @@ const NAMES: [&str; 22] = [
     "PredictorCorrector",
     "DynamicBoundary",
     "GeneralisedWall",
+    "ModifiedDynamicBoundary",
     "RepulsiveWall",
     "None",
     "Artificial",

@@ -762,6 +762,10 @@ fn still_water_cases(quick: bool) -> Vec<StabilityCase> {
     for (name, wall) in [
         ("still_water_dynamic_boundary", "DynamicBoundary"),
         ("still_water_generalised_wall", "GeneralisedWall"),
+        (
+            "still_water_modified_dynamic_boundary",
+            "ModifiedDynamicBoundary",
+        ),
         ("still_water_repulsive_wall", "RepulsiveWall"),
     ] {
         list.push(StabilityCase {

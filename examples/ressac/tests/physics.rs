@@ -68,6 +68,13 @@ fn still_water_keeps_hydrostatic_pressure_and_stays_still_with_generalised_walls
 }
 
 #[test]
+fn still_water_keeps_hydrostatic_pressure_and_stays_still_with_modified_dynamic_boundaries() {
+    // mDBC's first-order extrapolation from the ghost nodes: as close as the generalised
+    // walls.
+    still_water("ModifiedDynamicBoundary", 0.02);
+}
+
+#[test]
 fn still_water_in_3d_is_hydrostatic() {
     link_plugins();
     let text = r#"
@@ -424,4 +431,65 @@ fn a_recorded_run_is_reused_only_when_scene_and_overrides_match() {
         .unwrap();
     assert!(ran);
     assert!(third.unwrap()["steps"].as_u64() > first.unwrap()["steps"].as_u64());
+}
+
+#[test]
+fn ghost_nodes_mirror_walls_through_the_tank_and_the_open_obstacle_faces() {
+    let text = r#"
+name = "ghosts"
+[physics]
+gravity = [0.0, -9.81]
+density = 1000.0
+kinematic_viscosity = 1e-6
+[resolution]
+spacing = 0.01
+smoothing_ratio = 1.3
+[tank]
+size = [0.4, 0.2]
+[[fluid]]
+min = [0.0, 0.0]
+max = [0.1, 0.1]
+[[obstacles]]
+min = [0.2, 0.0]
+max = [0.24, 0.04]
+[kernel]
+type = "CubicSpline"
+[eos]
+type = "Tait"
+gamma = 7.0
+[integrator]
+type = "Symplectic"
+[wall]
+type = "DynamicBoundary"
+[viscosity]
+type = "None"
+[density_diffusion]
+type = "None"
+[run]
+end_time = 0.1
+"#;
+    link_plugins();
+    let scene = Scene::from_toml(text, &[]).unwrap();
+    let eos = scene.eos.clone_box();
+    let particles: ressac_core::particles::Particles<glam::DVec2> =
+        scene.generate_particles(&*eos, false);
+    let ghosts = scene.ghost_offsets(&particles);
+    for (k, offset) in ghosts.iter().enumerate() {
+        let b = particles.fluid_count + k;
+        let (x, ghost) = (particles.position[b], particles.position[b] + *offset);
+        if particles.body[b] == 0 {
+            // Inside the tank, and as far from the nearest tank point as the particle.
+            let nearest = glam::DVec2::new(x.x.clamp(0.0, 0.4), x.y.clamp(0.0, 0.2));
+            assert!((ghost - nearest).length() - (x - nearest).length() < 1e-12);
+            assert!(ghost.x >= 0.0 && ghost.x <= 0.4 && ghost.y >= 0.0 && ghost.y <= 0.2);
+        } else {
+            // Never mirrored into the floor the obstacle stands on.
+            assert!(ghost.y > 0.0, "obstacle particle {x} mirrored to {ghost}");
+            let outside = ghost.x < 0.2 || ghost.x > 0.24 || ghost.y > 0.04;
+            assert!(
+                outside,
+                "obstacle particle {x} mirrored to {ghost} inside it"
+            );
+        }
+    }
 }

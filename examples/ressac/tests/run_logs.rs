@@ -225,7 +225,7 @@ fn rerun_of_a_folder_without_a_summary_is_bad_input() {
 }
 
 /// Every plugin and choice Ressac bundles.
-const BUILT_IN: [&str; 26] = [
+const BUILT_IN: [&str; 27] = [
     "CubicSpline",
     "QuinticSpline",
     "WendlandC2",
@@ -236,6 +236,7 @@ const BUILT_IN: [&str; 26] = [
     "RungeKutta2",
     "DynamicBoundary",
     "GeneralisedWall",
+    "ModifiedDynamicBoundary",
     "RepulsiveWall",
     "Artificial",
     "Laminar",
