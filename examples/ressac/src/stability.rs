@@ -686,7 +686,7 @@ pub fn cases(quick: bool) -> Vec<StabilityCase> {
             let mut overrides = c.overrides.clone();
             overrides.extend(recommended_set());
             if base == "no_stabilisation" {
-                overrides.push("viscosity.type=\"None\"".into());
+                overrides.push("viscosity={type=\"None\"}".into());
             }
             let checks = if base == "violent_sloshing" {
                 vec![Check::NoLeakage, Check::RoofImpacts { at_least: 2 }]
@@ -941,7 +941,7 @@ fn violent_sloshing_cases(quick: bool) -> Vec<StabilityCase> {
 /// The dam break without artificial viscosity or density diffusion, then with each
 /// stabilisation alone.
 fn stabilisation_cases() -> Vec<StabilityCase> {
-    let no_viscosity = "viscosity.type=\"None\"";
+    let no_viscosity = "viscosity={type=\"None\"}";
     [
         (
             "no_stabilisation",
