@@ -270,33 +270,17 @@ fn node_mut<'a>(value: &'a mut toml::Value, path: &[Step]) -> Option<&'a mut tom
     Some(node)
 }
 
-/// Plugin and choice names a mutation may swap in (valid ones, so that the rest of the
-/// table is checked against another plugin's fields) and a bogus one.
-const NAMES: [&str; 23] = [
-    "CubicSpline",
-    "QuinticSpline",
-    "WendlandC2",
-    "Tait",
-    "Linear",
-    "Symplectic",
-    "PredictorCorrector",
-    "DynamicBoundary",
-    "GeneralisedWall",
-    "ModifiedDynamicBoundary",
-    "RepulsiveWall",
-    "None",
-    "Artificial",
-    "Laminar",
-    "MolteniColagrossi",
-    "Fourtakas",
-    "Shepard",
-    "Fickian",
-    "SumOfSines",
-    "Tabulated",
-    "PressureProbe",
-    "SurfaceHeight",
-    "Bogus",
-];
+/// Plugin and choice names a mutation may swap in: every name registered in this program
+/// (so that the rest of a table is checked against another plugin's fields), the
+/// stabilisation choices and a bogus one.
+pub fn plugin_names() -> Vec<String> {
+    let mut names: Vec<String> = ressac_core::catalogue::catalogue()
+        .into_iter()
+        .flat_map(|group| group.plugins.into_iter().map(|p| p.name.to_string()))
+        .collect();
+    names.extend(["Shepard", "Fickian", "Bogus"].map(String::from));
+    names
+}
 
 /// Values a retyping mutation may put anywhere.
 fn odd_value(generator: &mut Generator) -> toml::Value {
@@ -329,7 +313,7 @@ fn odd_value(generator: &mut Generator) -> toml::Value {
 }
 
 /// Applies one mutation to `document`; returns its description.
-fn mutate(document: &mut toml::Value, generator: &mut Generator) -> String {
+fn mutate(document: &mut toml::Value, generator: &mut Generator, names: &[String]) -> String {
     let mut all = Vec::new();
     nodes(document, &mut Vec::new(), &mut all);
     let path = generator.pick(&all).clone();
@@ -364,11 +348,11 @@ fn mutate(document: &mut toml::Value, generator: &mut Generator) -> String {
         }
         50..=59 => {
             if let toml::Value::String(s) = node {
-                let name = *generator.pick(&NAMES);
+                let name = generator.pick(names).clone();
                 let suffixes = ["", ",x", "\nx", "/x", " x", "\"x"];
                 let suffix = *generator.pick(&suffixes);
                 *s = if generator.below(2) == 0 {
-                    name.to_string()
+                    name
                 } else {
                     format!("{s}{suffix}")
                 };
@@ -433,14 +417,19 @@ fn short(value: &toml::Value) -> String {
 }
 
 /// The case `index` of the campaign `seed`: its base scene's name, its text and mutations.
-pub fn generate(seed: u64, index: u64, bases: &[(String, String)]) -> (String, Vec<String>) {
+pub fn generate(
+    seed: u64,
+    index: u64,
+    bases: &[(String, String)],
+    names: &[String],
+) -> (String, Vec<String>) {
     let mut generator = Generator(seed ^ index.wrapping_mul(0xD1B5_4A32_D192_ED03));
     let (base_name, base) = generator.pick(bases);
     let mut document = toml::Value::Table(toml::from_str(base).expect("base parses"));
     let count = 1 + generator.below(3);
     let mut mutations = vec![format!("from {base_name}")];
     for _ in 0..count {
-        mutations.push(mutate(&mut document, &mut generator));
+        mutations.push(mutate(&mut document, &mut generator, names));
     }
     let text = toml::to_string(&document).unwrap_or_else(|_| base.clone());
     (text, mutations)
@@ -533,6 +522,7 @@ pub fn fuzz(
 ) -> Result<FuzzReport, CliError> {
     crate::link_plugins();
     let bases = base_scenes();
+    let names = plugin_names();
     let runs = options.out.join("runs");
     let failures_dir = options.out.join("failures");
     crate::create_output_dir(&options.out)?;
@@ -547,14 +537,19 @@ pub fn fuzz(
     let watchdog = {
         let (current, case_started, done) = (current.clone(), case_started.clone(), done.clone());
         let limit = options.time_limit;
-        let (seed, failures_dir, bases) = (options.seed, failures_dir.clone(), bases.clone());
+        let (seed, failures_dir, bases, names) = (
+            options.seed,
+            failures_dir.clone(),
+            bases.clone(),
+            names.clone(),
+        );
         std::thread::spawn(move || {
             while !done.load(Ordering::SeqCst) {
                 std::thread::sleep(Duration::from_millis(200));
                 let case = current.load(Ordering::SeqCst);
                 let elapsed = case_started.lock().map(|s| s.elapsed()).unwrap_or_default();
                 if case != u64::MAX && elapsed > limit {
-                    let (text, mutations) = generate(seed, case, &bases);
+                    let (text, mutations) = generate(seed, case, &bases, &names);
                     let _ = std::fs::create_dir_all(&failures_dir);
                     let path = failures_dir.join(format!("hang_{seed}_{case}.toml"));
                     let _ = std::fs::write(&path, &text);
@@ -582,7 +577,7 @@ pub fn fuzz(
     }
 
     for index in options.first..options.first + options.cases {
-        let (text, mutations) = generate(options.seed, index, &bases);
+        let (text, mutations) = generate(options.seed, index, &bases, &names);
         if let Ok(mut s) = case_started.lock() {
             *s = Instant::now();
         }

@@ -233,31 +233,19 @@ pub struct Measure {
 
 impl Measure {
     fn at_most(label: &str, value: f64, bound: f64) -> Self {
-        let pass = value <= bound;
-        Self {
-            pass,
-            value: Some(value),
-            bound,
-            text: format!(
-                "{label} {} {} {}",
-                sig(value),
-                if pass { "≤" } else { ">" },
-                sig(bound)
-            ),
-        }
+        Self::compared(label, value, bound, value <= bound, ["≤", ">"])
     }
     fn at_least(label: &str, value: f64, bound: f64) -> Self {
-        let pass = value >= bound;
+        Self::compared(label, value, bound, value >= bound, ["≥", "<"])
+    }
+    /// `label value op bound`, with the operator of a pass or of a failure.
+    fn compared(label: &str, value: f64, bound: f64, pass: bool, operators: [&str; 2]) -> Self {
+        let operator = if pass { operators[0] } else { operators[1] };
         Self {
             pass,
             value: Some(value),
             bound,
-            text: format!(
-                "{label} {} {} {}",
-                sig(value),
-                if pass { "≥" } else { "<" },
-                sig(bound)
-            ),
+            text: format!("{label} {} {operator} {}", sig(value), sig(bound)),
         }
     }
     fn missing(label: &str, bound: f64, why: String) -> Self {

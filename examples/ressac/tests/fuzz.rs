@@ -4,7 +4,7 @@
 
 mod common;
 
-use ressac_examples::fuzz::{base_scenes, fuzz, generate, FuzzOptions};
+use ressac_examples::fuzz::{base_scenes, fuzz, generate, plugin_names, FuzzOptions};
 
 #[test]
 fn two_thousand_mutated_scenes_are_refused_well_or_run_cleanly() {
@@ -20,7 +20,15 @@ fn two_thousand_mutated_scenes_are_refused_well_or_run_cleanly() {
 
 #[test]
 fn cases_are_reproducible_from_their_seed_and_index() {
-    let bases = base_scenes();
-    assert_eq!(generate(5, 42, &bases), generate(5, 42, &bases));
-    assert_ne!(generate(5, 42, &bases), generate(5, 43, &bases));
+    ressac_examples::link_plugins();
+    let (bases, names) = (base_scenes(), plugin_names());
+    assert!(names.iter().any(|n| n == "ModifiedDynamicBoundary"));
+    assert_eq!(
+        generate(5, 42, &bases, &names),
+        generate(5, 42, &bases, &names)
+    );
+    assert_ne!(
+        generate(5, 42, &bases, &names),
+        generate(5, 43, &bases, &names)
+    );
 }
