@@ -275,11 +275,16 @@ fn sample_diagnostics<V: Vector>(view: &GaugeView<V>, diagnostics: &mut Diagnost
         variation = variation.max(v);
         variations.push(v);
         let x = view.tank_position(i);
-        let out = (0..V::DIM).any(|a| {
-            let c = x.component(a);
-            let top_open = a == V::DIM - 1 && !view.tank_roof;
-            c < -slack || (!top_open && c > size.component(a) + slack)
-        });
+        // Above an open top there is no wall to be inside of: a jet that rises over a side
+        // wall's top edge is spray (taken out once it passes the wall's outer face), not a
+        // leak.
+        let above_open_top = !view.tank_roof && x.vertical() > size.vertical();
+        let out = !above_open_top
+            && (0..V::DIM).any(|a| {
+                let c = x.component(a);
+                let top_open = a == V::DIM - 1 && !view.tank_roof;
+                c < -slack || (!top_open && c > size.component(a) + slack)
+            });
         if out {
             outside += 1;
         }

@@ -493,3 +493,59 @@ end_time = 0.1
         }
     }
 }
+
+#[test]
+fn a_jet_over_the_top_of_a_wall_is_spray_not_a_leak() {
+    // A full-height column in a short open tank: the surge runs up the right wall and over
+    // its top edge, where there is no wall to be inside of.
+    link_plugins();
+    let text = r#"
+name = "jet_over_a_wall"
+[physics]
+gravity = [0.0, -9.81]
+density = 1000.0
+kinematic_viscosity = 1e-6
+[resolution]
+spacing = 0.004
+smoothing_ratio = 1.6
+[tank]
+size = [0.2, 0.06]
+roof = false
+[[fluid]]
+min = [0.0, 0.0]
+max = [0.08, 0.06]
+[kernel]
+type = "WendlandC2"
+[eos]
+type = "Tait"
+gamma = 7.0
+[integrator]
+type = "Symplectic"
+[wall]
+type = "GeneralisedWall"
+[viscosity]
+type = "Artificial"
+alpha = 0.1
+[density_diffusion]
+type = "Fourtakas"
+delta = 0.1
+[run]
+end_time = 0.5
+threads = 1
+[[gauges]]
+type = "TotalMass"
+name = "mass"
+"#;
+    let scene = Scene::from_toml(text, &[]).unwrap();
+    let dir = temp_dir("jet-over-a-wall");
+    let summary = run(&scene, &dir);
+    let diagnostics = &summary.diagnostics;
+    assert!(diagnostics.spray.particles > 0, "no spray: {diagnostics:?}");
+    // Counting the jet above the wall's top as outside the tank gave 7 here; what is left
+    // is a particle pressed past the wall's face by the impact.
+    assert!(
+        diagnostics.max_particles_outside_tank <= 2,
+        "{} particles counted outside the tank",
+        diagnostics.max_particles_outside_tank
+    );
+}
