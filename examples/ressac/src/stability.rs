@@ -710,7 +710,7 @@ fn dam_break_a20<'a>(extra: &[&'a str]) -> Vec<&'a str> {
 
 /// The checks of still water: the largest speed and the floor pressure after the settling
 /// time, and no particle in the wall layers.
-fn still_water_checks() -> Vec<Check> {
+pub fn still_water_checks() -> Vec<Check> {
     vec![
         Check::MaxSpeed {
             depth: STILL_WATER_DEPTH,

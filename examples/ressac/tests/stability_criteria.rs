@@ -7,7 +7,8 @@ mod common;
 
 use common::*;
 use ressac_examples::stability::{
-    stability, CaseRun, Check, Criterion, Ending, STILL_WATER_DEPTH, STILL_WATER_SETTLING,
+    stability, still_water_checks, CaseRun, Check, Criterion, Ending, STILL_WATER_DEPTH,
+    STILL_WATER_SETTLING,
 };
 use serde_json::{json, Value};
 use std::path::Path;
@@ -67,19 +68,7 @@ fn still_rows(late_speed: f64, late_pressure: f64) -> Vec<Vec<f64>> {
 }
 
 fn still_criterion() -> Criterion {
-    Criterion::completes(vec![
-        Check::MaxSpeed {
-            depth: STILL_WATER_DEPTH,
-            after: STILL_WATER_SETTLING,
-            bound: 0.01,
-        },
-        Check::FloorPressure {
-            depth: STILL_WATER_DEPTH,
-            after: STILL_WATER_SETTLING,
-            tolerance: 0.02,
-        },
-        Check::NoLeakage,
-    ])
+    Criterion::completes(still_water_checks())
 }
 
 #[test]
