@@ -16,6 +16,7 @@
 use crate::run::run_text;
 use crate::scenes::{scene_text, RECOMMENDED_SET};
 use crate::CliError;
+use ressac_core::scene::SizeEstimate;
 use ressac_core::Scene;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -487,10 +488,8 @@ fn non_finite_output(dir: &Path) -> Option<String> {
     None
 }
 
-/// The particle counts an SPH summary reports, and its scene's estimate.
-fn estimate_exceeded(text: &str, summary: &serde_json::Value) -> Option<String> {
-    let scene = Scene::from_toml(text, &[]).ok()?;
-    let estimate = scene.size_estimate();
+/// The particle counts an SPH summary reports against its scene's estimate.
+fn estimate_exceeded(estimate: &SizeEstimate, summary: &serde_json::Value) -> Option<String> {
     let count = |key: &str| summary["resolution"][key].as_f64().unwrap_or(0.0);
     let (fluid, walls) = (count("fluid_particles"), count("boundary_particles"));
     let slack = |e: f64| 1.01 * e + 16.0;
@@ -502,17 +501,17 @@ fn estimate_exceeded(text: &str, summary: &serde_json::Value) -> Option<String> 
     })
 }
 
-/// How big an accepted scene is: particles (SPH) or cells (VOF); `None` when it is refused.
-fn accepted_size(text: &str) -> Option<f64> {
+/// How big an accepted scene is: its cells (VOF) or its particles with the estimate they
+/// come from (SPH); `None` when it is refused.
+fn accepted_size(text: &str) -> Option<(f64, Option<SizeEstimate>)> {
     let document = toml::from_str::<toml::Table>(text).ok()?;
     if document.get("method").and_then(|m| m.as_str()) == Some("vof") {
         let nx = document.get("nx")?.as_integer()? as f64;
         let ny = document.get("ny")?.as_integer()? as f64;
-        return Some(nx * ny);
+        return Some((nx * ny, None));
     }
-    let scene = Scene::from_toml(text, &[]).ok()?;
-    let size = scene.size_estimate();
-    Some(size.fluid_particles + size.wall_particles)
+    let size = Scene::from_toml(text, &[]).ok()?.size_estimate();
+    Some((size.fluid_particles + size.wall_particles, Some(size)))
 }
 
 /// Runs a campaign. `progress(done, total)` is called after each case.
@@ -644,11 +643,11 @@ enum CaseOutcome {
 
 fn run_case(text: &str, runs: &Path, options: &FuzzOptions) -> CaseOutcome {
     let attempt = std::panic::catch_unwind(|| {
-        if let Some(size) = accepted_size(text) {
-            if size > options.largest_run {
-                return CaseOutcome::TooLarge;
-            }
+        let accepted = accepted_size(text);
+        if accepted.is_some_and(|(size, _)| size > options.largest_run) {
+            return CaseOutcome::TooLarge;
         }
+        let estimate = accepted.and_then(|(_, estimate)| estimate);
         let _ = std::fs::remove_dir_all(runs);
         let mut steps = 0;
         let limit = options.steps;
@@ -664,12 +663,8 @@ fn run_case(text: &str, runs: &Path, options: &FuzzOptions) -> CaseOutcome {
                 return Some(CaseOutcome::Failed("non-finite output", line));
             }
             let summary = crate::read_summary(runs).ok()?;
-            if summary.get("resolution").is_some() {
-                if let Some(e) = estimate_exceeded(text, &summary) {
-                    return Some(CaseOutcome::Failed("size estimate", e));
-                }
-            }
-            None
+            let exceeded = estimate_exceeded(estimate.as_ref()?, &summary)?;
+            Some(CaseOutcome::Failed("size estimate", exceeded))
         };
         match result {
             Err(CliError::Input(message)) => match good_message(&message) {
