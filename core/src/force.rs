@@ -7,13 +7,23 @@
 //! - the chosen viscosity and density-diffusion terms ([`crate::pair_terms`]),
 //! - the time-step quantities (largest acceleration, largest `c_i + max_j |μ_ij|`).
 //!
-//! It is a gather: each particle sums over its own neighbours and writes only its own
-//! entries, so it runs in parallel without races and gives bitwise the same result on any
-//! number of threads. The pass is monomorphised over the kernel and the two pair terms:
+//! Two traversals of the fluid–fluid pairs give the same sums ([`PairTraversal`]):
+//! - the **gather**: each fluid particle sums over all its neighbours and writes only its own
+//!   entries; every pair is evaluated twice, once from each side;
+//! - the **half-stencil sweep** (the default): every pair is evaluated once and both particles
+//!   get their share (the pair terms are antisymmetric: `m_j f_ij` to i, `−m_i f_ij` to j).
+//!   The cells are swept in blocks of 4 colours (8 in 3D, [`CellGrid::half_sweep_phases`]);
+//!   the blocks of one colour write disjoint particles, so they run in parallel and add
+//!   their shares straight into the sums, and each particle's sum is added up in the same
+//!   order on any number of threads.
+//!
+//! Both give bitwise the same result on any number of threads (they differ from each other
+//! by the rounding of a different summation order). Fluid–wall pairs are gathered from the
+//! fluid side in both. The pass is monomorphised over the kernel and the two pair terms:
 //! [`ForceSpec::build`] turns a run-time choice into one concrete loop.
 
 use crate::kernel::{Kernel, KernelEval};
-use crate::neighbours::{CellGrid, ParticleSet};
+use crate::neighbours::{CellBlock, CellGrid, ParticleSet};
 use crate::pair_terms::{
     ArtificialViscosity, DensityDiffusion, DiffusionChoice, DiffusionTerm, LaminarViscosity,
     NoDiffusion, NoViscosity, PairData, ViscosityChoice, ViscosityTerm, WallFriction,
@@ -32,6 +42,46 @@ pub const MIN_CHUNK: usize = 128;
 /// descheduled in the middle of such a task holds the whole pass back, while smaller tasks
 /// let the other thread steal the rest.
 pub const MAX_CHUNK: usize = 2048;
+
+/// Largest number of blocks a rayon task of the half-stencil sweep handles (a block holds
+/// about 2 × 3.2 × 3.2 ≈ 20 particles in 2D at h = 1.6 dx): small enough for the two threads
+/// to share a phase of a 1.7k-particle run evenly.
+pub const SWEEP_MAX_BLOCKS: usize = 16;
+
+/// Candidates compacted before they are evaluated in the half-stencil sweep.
+const PAIR_BATCH: usize = 64;
+
+/// The fluid particles' sums (dv/dt, dρ/dt, neighbour count) as raw pointers, written by
+/// the blocks of one colour of the half-stencil sweep in parallel. Sound because the blocks
+/// of one colour write disjoint particles ([`CellGrid::half_sweep_phases`], tested in
+/// `tests/half_stencil.rs`) and nothing else touches the sums during a phase.
+struct SharedSums<V> {
+    acceleration: *mut V,
+    density_rate: *mut f64,
+    neighbours: *mut u32,
+    len: usize,
+}
+
+// SAFETY: the pointers are only written through `add`, under the disjointness above.
+unsafe impl<V: Send> Send for SharedSums<V> {}
+unsafe impl<V: Sync> Sync for SharedSums<V> {}
+
+impl<V: Vector> SharedSums<V> {
+    /// Adds to particle k's sums.
+    ///
+    /// # Safety
+    /// No other thread reads or writes particle k's entries during the call.
+    #[inline(always)]
+    unsafe fn add(&self, k: usize, acceleration: V, density_rate: f64, neighbours: u32) {
+        assert!(k < self.len, "half-stencil sweep wrote outside the fluid");
+        // SAFETY: k is in bounds (checked) and the caller holds k exclusively.
+        unsafe {
+            *self.acceleration.add(k) += acceleration;
+            *self.density_rate.add(k) += density_rate;
+            *self.neighbours.add(k) += neighbours;
+        }
+    }
+}
 
 /// What the interaction pass reads.
 pub struct PassInput<'a, V: Vector> {
@@ -125,6 +175,28 @@ pub trait ForceModel<V: Vector>: Send + Sync {
     fn evaluate(&self, input: &PassInput<V>, output: &mut PassOutput<V>) -> PassStats;
 }
 
+/// How the interaction pass visits the fluid–fluid pairs (`run.pair_traversal`).
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq, Eq)]
+pub enum PairTraversal {
+    /// The faster one for the dimension (measured, docs/performance.md).
+    #[default]
+    Auto,
+    /// Each particle sums over all its neighbours: every pair is evaluated twice.
+    Gather,
+    /// Every pair is evaluated once and both particles get their share.
+    HalfStencil,
+}
+
+impl PairTraversal {
+    /// The traversal `Auto` stands for in `dimension`.
+    pub fn resolve(self, _dimension: usize) -> Self {
+        match self {
+            PairTraversal::Auto => PairTraversal::HalfStencil,
+            other => other,
+        }
+    }
+}
+
 /// The parameters of the interaction pass that do not depend on the kernel.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct ForceSpec {
@@ -144,6 +216,9 @@ pub struct ForceSpec {
     pub viscosity: ViscosityChoice,
     /// Density-diffusion term.
     pub diffusion: DiffusionChoice,
+    /// How the fluid–fluid pairs are visited.
+    #[serde(default)]
+    pub traversal: PairTraversal,
 }
 
 impl ForceSpec {
@@ -162,6 +237,7 @@ impl ForceSpec {
             gravity: resolved.gravity.clone(),
             viscosity,
             diffusion,
+            traversal: PairTraversal::Auto,
         }
     }
 
@@ -189,8 +265,12 @@ impl ForceSpec {
         viscosity: Vis,
     ) -> Box<dyn ForceModel<V>> {
         let description = format!(
-            "kernel {:?}, h = {:.4e} m, viscosity {:?}, density diffusion {:?}",
-            kernel.kernel, self.smoothing_length, self.viscosity, self.diffusion
+            "kernel {:?}, h = {:.4e} m, viscosity {:?}, density diffusion {:?}, pairs {:?}",
+            kernel.kernel,
+            self.smoothing_length,
+            self.viscosity,
+            self.diffusion,
+            self.traversal.resolve(V::DIM)
         );
         let diffusion = |delta: f64, hydrostatic: bool| {
             let g = V::from_slice(&self.gravity);
@@ -205,12 +285,14 @@ impl ForceSpec {
             }
         };
         let wall_friction = WallFriction::new(self.viscosity, self.kinematic_viscosity);
+        let traversal = self.traversal.resolve(V::DIM);
         match self.diffusion {
             DiffusionChoice::None => Box::new(FusedPass {
                 kernel,
                 viscosity,
                 wall_friction,
                 diffusion: NoDiffusion,
+                traversal,
                 description,
             }),
             DiffusionChoice::MolteniColagrossi { delta } => Box::new(FusedPass {
@@ -218,6 +300,7 @@ impl ForceSpec {
                 viscosity,
                 wall_friction,
                 diffusion: diffusion(delta, false),
+                traversal,
                 description,
             }),
             DiffusionChoice::Fourtakas { delta } => Box::new(FusedPass {
@@ -225,6 +308,7 @@ impl ForceSpec {
                 viscosity,
                 wall_friction,
                 diffusion: diffusion(delta, true),
+                traversal,
                 description,
             }),
         }
@@ -241,6 +325,8 @@ pub struct FusedPass<K: Kernel, Vis, Diff> {
     pub wall_friction: WallFriction,
     /// Density-diffusion term.
     pub diffusion: Diff,
+    /// How the fluid–fluid pairs are visited (`Auto` is read as the gather).
+    pub traversal: PairTraversal,
     /// Human-readable description.
     pub description: String,
 }
@@ -349,39 +435,63 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         }
     }
 
-    /// Sums over the neighbours of fluid particle i; returns (dv_i/dt, dρ_i/dt, stats).
+    /// What every pair of fluid particle i reads about i.
     #[inline(always)]
-    fn fluid_particle<V: Vector>(&self, i: usize, input: &PassInput<V>) -> (V, f64, PassStats)
+    fn context<V: Vector>(&self, i: usize, input: &PassInput<V>) -> PairContext<V> {
+        let h = self.kernel.h;
+        PairContext {
+            smoothing_length: h,
+            softening_squared: 0.01 * h * h,
+            index: i,
+            velocity: input.velocity[i],
+            density: input.density[i],
+            sound_speed: input.sound_speed[i],
+            pressure_term: input.pressure_term[i],
+        }
+    }
+
+    /// Sums over the neighbours of fluid particle i; returns (dv_i/dt, dρ_i/dt, stats).
+    /// With `fluid_sums` (the half-stencil sweep's results for i: dv/dt, dρ/dt, neighbour
+    /// count) only the wall neighbours are added to them; without, the fluid neighbours
+    /// are gathered too.
+    #[inline(always)]
+    fn fluid_particle<V: Vector>(
+        &self,
+        i: usize,
+        input: &PassInput<V>,
+        fluid_sums: Option<(V, f64, u32)>,
+    ) -> (V, f64, PassStats)
     where
         Vis: ViscosityTerm<V>,
         Diff: DiffusionTerm<V>,
     {
         let x_i = input.position[i];
-        let rho_i = input.density[i];
-        let h = self.kernel.h;
-        let particle = PairContext {
-            smoothing_length: h,
-            softening_squared: 0.01 * h * h,
-            index: i,
-            velocity: input.velocity[i],
-            density: rho_i,
-            sound_speed: input.sound_speed[i],
-            pressure_term: input.pressure_term[i],
-        };
-        let mut sums = Sums {
-            acceleration: V::ZERO,
-            density_rate: 0.0,
-            max_mu: 0.0,
-            neighbours: 0,
-        };
+        let particle = self.context(i, input);
         let r2_max = self.kernel.radius_squared;
-        input.grid.for_each_neighbour(
-            x_i,
-            input.position,
-            r2_max,
-            ParticleSet::Fluid,
-            |j, d, r2| self.add_pair::<V, true>(input, &particle, &mut sums, j, d, r2),
-        );
+        let mut sums = match fluid_sums {
+            Some((acceleration, density_rate, neighbours)) => Sums {
+                acceleration,
+                density_rate,
+                max_mu: 0.0,
+                neighbours,
+            },
+            None => {
+                let mut sums = Sums {
+                    acceleration: V::ZERO,
+                    density_rate: 0.0,
+                    max_mu: 0.0,
+                    neighbours: 0,
+                };
+                input.grid.for_each_neighbour(
+                    x_i,
+                    input.position,
+                    r2_max,
+                    ParticleSet::Fluid,
+                    |j, d, r2| self.add_pair::<V, true>(input, &particle, &mut sums, j, d, r2),
+                );
+                sums
+            }
+        };
         if input.boundary_in_sums {
             input.grid.for_each_neighbour(
                 x_i,
@@ -399,6 +509,181 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
             min_neighbours: (i, sums.neighbours),
         };
         (acceleration, sums.density_rate, stats)
+    }
+
+    /// The fluid pair (i, j) of the half-stencil sweep, evaluated once: i's share goes to
+    /// `sums`, j's to `shared`. The same terms as [`FusedPass::add_pair`] for a fluid j, in
+    /// their two-sided form; `sums.max_mu` holds the largest `max(c_i, c_j) + |μ_ij|` (the
+    /// signal speed of the pair).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn add_symmetric_pair<V: Vector>(
+        &self,
+        input: &PassInput<V>,
+        i: &PairContext<V>,
+        mass_i: f64,
+        sums: &mut Sums<V>,
+        shared: &SharedSums<V>,
+        j: usize,
+        offset: V,
+        r2: f64,
+    ) where
+        Vis: ViscosityTerm<V>,
+        Diff: DiffusionTerm<V>,
+    {
+        let h = i.smoothing_length;
+        let r = r2.sqrt();
+        let gradient = offset * self.kernel.gradient_factor(r);
+        let relative_velocity = i.velocity - input.velocity[j];
+        let rho_j = input.density[j];
+        let m_j = input.mass[j];
+        let c_j = input.sound_speed[j];
+        let inverse_softened = 1.0 / (r2 + i.softening_squared);
+        let mu = h * relative_velocity.dot(offset) * inverse_softened;
+        sums.max_mu = sums.max_mu.max(i.sound_speed.max(c_j) + mu.abs());
+        // Continuity, eq. (14): v_ij·∇_i W_ij is the same seen from j (both factors change
+        // sign).
+        let divergence = relative_velocity.dot(gradient);
+        let pair = PairData {
+            offset,
+            distance_squared: r2,
+            inverse_softened_distance_squared: inverse_softened,
+            gradient,
+            relative_velocity,
+            density_i: i.density,
+            density_j: rho_j,
+            mass_j: m_j,
+            sound_speed_i: i.sound_speed,
+            sound_speed_j: c_j,
+            smoothing_length: h,
+            mu,
+        };
+        // Momentum, eq. (13), and viscosity: dv_i/dt += m_j f_ij, dv_j/dt −= m_i f_ij.
+        let force = gradient * -(i.pressure_term + input.pressure_term[j])
+            + self.viscosity.pair_force(&pair);
+        let flux = self.diffusion.density_flux(&pair);
+        sums.neighbours += 1;
+        sums.acceleration += force * m_j;
+        sums.density_rate += m_j * divergence + flux * (m_j / rho_j);
+        // SAFETY: j lies in a cell ahead of i's, which only this block writes in this phase
+        // (`CellGrid::half_sweep_phases`).
+        unsafe {
+            shared.add(
+                j,
+                force * -mass_i,
+                mass_i * divergence - flux * (mass_i / i.density),
+                1,
+            )
+        };
+    }
+
+    /// Sweeps one block of the half-stencil sweep: every pair whose first particle lies in
+    /// the block. Returns the largest signal speed of its pairs.
+    fn sweep_block<V: Vector>(
+        &self,
+        input: &PassInput<V>,
+        block: &CellBlock,
+        shared: &SharedSums<V>,
+    ) -> f64
+    where
+        Vis: ViscosityTerm<V>,
+        Diff: DiffusionTerm<V>,
+    {
+        let r2_max = self.kernel.radius_squared;
+        let positions = input.position;
+        let mut max_signal = 0.0f64;
+        input.grid.for_each_half_stencil(block, |i, own, ahead| {
+            let x_i = positions[i];
+            let particle = self.context(i, input);
+            let mass_i = input.mass[i];
+            let mut sums = Sums {
+                acceleration: V::ZERO,
+                density_rate: 0.0,
+                max_mu: 0.0,
+                neighbours: 0,
+            };
+            // The candidates inside the support are first compacted into a batch without a
+            // branch (about a third of the candidates are rejected, in no predictable
+            // order: a branch per candidate mispredicted often), then evaluated.
+            let mut batch = [0u32; PAIR_BATCH];
+            let mut count = 0usize;
+            let flush = |batch: &[u32], sums: &mut Sums<V>| {
+                for &j in batch {
+                    let j = j as usize;
+                    let offset = x_i - positions[j];
+                    let r2 = offset.norm_squared();
+                    self.add_symmetric_pair(input, &particle, mass_i, sums, shared, j, offset, r2);
+                }
+            };
+            for range in std::iter::once(own).chain(ahead.iter().cloned()) {
+                for j in range {
+                    let r2 = (x_i - positions[j]).norm_squared();
+                    batch[count] = j as u32;
+                    count += usize::from(r2 < r2_max);
+                    if count == PAIR_BATCH {
+                        flush(&batch, &mut sums);
+                        count = 0;
+                    }
+                }
+            }
+            flush(&batch[..count], &mut sums);
+            max_signal = max_signal.max(sums.max_mu);
+            // SAFETY: i lies in the block, which only this task writes in this phase.
+            unsafe { shared.add(i, sums.acceleration, sums.density_rate, sums.neighbours) };
+        });
+        max_signal
+    }
+
+    /// The fluid particles' sums by the half-stencil sweep (fluid pairs) and a gather of
+    /// their wall neighbours.
+    fn evaluate_half_stencil<V: Vector>(
+        &self,
+        input: &PassInput<V>,
+        output: &mut PassOutput<V>,
+    ) -> PassStats
+    where
+        Vis: ViscosityTerm<V>,
+        Diff: DiffusionTerm<V>,
+    {
+        let nf = input.fluid_count;
+        let acceleration = &mut output.acceleration[..nf];
+        let density_rate = &mut output.density_rate[..nf];
+        let neighbours = &mut output.neighbours[..nf];
+        acceleration.fill(V::ZERO);
+        density_rate.fill(0.0);
+        neighbours.fill(0);
+        let shared = SharedSums {
+            acceleration: acceleration.as_mut_ptr(),
+            density_rate: density_rate.as_mut_ptr(),
+            neighbours: neighbours.as_mut_ptr(),
+            len: nf,
+        };
+        let mut pair_signal = 0.0f64;
+        for phase in input.grid.half_sweep_phases() {
+            let phase_signal = phase
+                .par_iter()
+                .with_max_len(SWEEP_MAX_BLOCKS)
+                .map(|block| self.sweep_block(input, block, &shared))
+                .reduce(|| 0.0, f64::max);
+            pair_signal = pair_signal.max(phase_signal);
+        }
+        let mut stats = acceleration
+            .par_iter_mut()
+            .zip(density_rate.par_iter_mut())
+            .zip(neighbours.par_iter_mut())
+            .enumerate()
+            .with_min_len(MIN_CHUNK)
+            .with_max_len(MAX_CHUNK)
+            .fold(PassStats::empty, |stats, (i, ((acc, rate), count))| {
+                let (a, d, s) = self.fluid_particle(i, input, Some((*acc, *rate, *count)));
+                *acc = a;
+                *rate = d;
+                *count = s.min_neighbours.1;
+                stats.merge(s)
+            })
+            .reduce(PassStats::empty, PassStats::merge);
+        stats.max_signal_speed = stats.max_signal_speed.max(pair_signal);
+        stats
     }
 
     /// Continuity for a boundary particle whose density evolves (dynamic boundaries): the
@@ -450,23 +735,27 @@ where
 
     fn evaluate(&self, input: &PassInput<V>, output: &mut PassOutput<V>) -> PassStats {
         let nf = input.fluid_count;
-        let (acc_fluid, acc_boundary) = output.acceleration.split_at_mut(nf);
-        let (rate_fluid, rate_boundary) = output.density_rate.split_at_mut(nf);
-        let mut stats = acc_fluid
-            .par_iter_mut()
-            .zip(rate_fluid.par_iter_mut())
-            .zip(output.neighbours[..nf].par_iter_mut())
-            .enumerate()
-            .with_min_len(MIN_CHUNK)
-            .with_max_len(MAX_CHUNK)
-            .fold(PassStats::empty, |stats, (i, ((acc, rate), count))| {
-                let (a, d, s) = self.fluid_particle(i, input);
-                *acc = a;
-                *rate = d;
-                *count = s.min_neighbours.1;
-                stats.merge(s)
-            })
-            .reduce(PassStats::empty, PassStats::merge);
+        let mut stats = if self.traversal == PairTraversal::HalfStencil {
+            self.evaluate_half_stencil(input, output)
+        } else {
+            output.acceleration[..nf]
+                .par_iter_mut()
+                .zip(output.density_rate[..nf].par_iter_mut())
+                .zip(output.neighbours[..nf].par_iter_mut())
+                .enumerate()
+                .with_min_len(MIN_CHUNK)
+                .with_max_len(MAX_CHUNK)
+                .fold(PassStats::empty, |stats, (i, ((acc, rate), count))| {
+                    let (a, d, s) = self.fluid_particle(i, input, None);
+                    *acc = a;
+                    *rate = d;
+                    *count = s.min_neighbours.1;
+                    stats.merge(s)
+                })
+                .reduce(PassStats::empty, PassStats::merge)
+        };
+        let acc_boundary = &mut output.acceleration[nf..];
+        let rate_boundary = &mut output.density_rate[nf..];
         acc_boundary.iter_mut().for_each(|a| *a = V::ZERO);
         if input.boundary_density_evolves {
             let boundary_pairs: u64 = rate_boundary

@@ -253,6 +253,171 @@ impl CellGrid {
     }
 }
 
+/// A box of cells `lo[a]..hi[a]` on each axis (unused axes `0..1`): one task of the
+/// half-stencil sweep ([`CellGrid::half_sweep_phases`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CellBlock {
+    /// First cell on each axis.
+    pub lo: [usize; 3],
+    /// One past the last cell on each axis.
+    pub hi: [usize; 3],
+}
+
+/// Cells of a half-sweep block along x (and along y in 3D). Two is the least for which the
+/// blocks of one colour write disjoint particles (see [`CellGrid::half_sweep_phases`]). It is
+/// a constant, not a function of the thread count, so that the order in which a particle's
+/// pair contributions are added is the same on any number of threads.
+const BLOCK_CELLS: usize = 2;
+
+impl CellGrid {
+    /// The half-stencil sweep of the fluid set: visiting, for the particles of each cell,
+    /// the later particles of their own cell and the particles of the cells "ahead" of it
+    /// (x + 1 in its row; the three cells x − 1..x + 1 of the next row; in 3D also the nine
+    /// cells of the next plane) meets every pair of the 3^d stencil exactly once.
+    ///
+    /// The blocks ([`BLOCK_CELLS`] cells along x, and along y in 3D, one cell along the last
+    /// axis) are returned by colour: 4 colours in 2D, 8 in 3D (the parity of the block index
+    /// on each axis). A block's sweep writes only to the particles of its cells and of the
+    /// cells ahead of them: x from `lo − 1` to `hi`, y from `lo − 1` to `hi` in 3D, and the
+    /// last axis `lo..=lo + 1`. Two blocks of one colour are two blocks apart on some axis,
+    /// so these sets do not overlap: the blocks of one colour can run in parallel, each
+    /// writing its neighbours' sums directly. Blocks without fluid particles are left out.
+    pub fn half_sweep_phases(&self) -> Vec<Vec<CellBlock>> {
+        let [nx, ny, nz] = self.dims;
+        let (by, layers) = if self.dim == 3 {
+            (BLOCK_CELLS, nz)
+        } else {
+            (1, ny)
+        };
+        let blocks_x = nx.div_ceil(BLOCK_CELLS);
+        let blocks_y = if self.dim == 3 { ny.div_ceil(by) } else { 1 };
+        let colours = if self.dim == 3 { 8 } else { 4 };
+        let mut phases = vec![Vec::new(); colours];
+        for layer in 0..layers {
+            for block_y in 0..blocks_y {
+                for block_x in 0..blocks_x {
+                    let lo_x = block_x * BLOCK_CELLS;
+                    let hi_x = (lo_x + BLOCK_CELLS).min(nx);
+                    let block = if self.dim == 3 {
+                        let lo_y = block_y * by;
+                        CellBlock {
+                            lo: [lo_x, lo_y, layer],
+                            hi: [hi_x, (lo_y + by).min(ny), layer + 1],
+                        }
+                    } else {
+                        CellBlock {
+                            lo: [lo_x, layer, 0],
+                            hi: [hi_x, layer + 1, 1],
+                        }
+                    };
+                    if !self.block_has_fluid(&block) {
+                        continue;
+                    }
+                    let colour = if self.dim == 3 {
+                        (block_x % 2) + 2 * (block_y % 2) + 4 * (layer % 2)
+                    } else {
+                        (block_x % 2) + 2 * (layer % 2)
+                    };
+                    phases[colour].push(block);
+                }
+            }
+        }
+        phases
+    }
+
+    /// Fluid particles of cells `x0..=x1` of row (y, z): one contiguous range.
+    #[inline(always)]
+    fn fluid_row(&self, x0: usize, x1: usize, y: usize, z: usize) -> Range<usize> {
+        let row = (z * self.dims[1] + y) * self.dims[0];
+        self.fluid_start[row + x0] as usize..self.fluid_start[row + x1 + 1] as usize
+    }
+
+    fn block_has_fluid(&self, block: &CellBlock) -> bool {
+        (block.lo[2]..block.hi[2]).any(|z| {
+            (block.lo[1]..block.hi[1]).any(|y| {
+                !self
+                    .fluid_row(block.lo[0], block.hi[0] - 1, y, z)
+                    .is_empty()
+            })
+        })
+    }
+
+    /// The half-stencil sweep of one block: calls `visit(i, own, ahead)` for every fluid
+    /// particle i of the block's cells, in index order, where `own` holds the later
+    /// particles of i's cell and of the next cell of its row (`i + 1..`) and `ahead` the
+    /// ranges of the cells ahead ([`CellGrid::half_sweep_phases`]); every fluid pair of
+    /// the stencil appears in exactly one call of one block.
+    #[inline(always)]
+    pub fn for_each_half_stencil(
+        &self,
+        block: &CellBlock,
+        mut visit: impl FnMut(usize, Range<usize>, &[Range<usize>]),
+    ) {
+        let [nx, ny, nz] = self.dims;
+        let mut ahead: [Range<usize>; 4] = [0..0, 0..0, 0..0, 0..0];
+        for z in block.lo[2]..block.hi[2] {
+            for y in block.lo[1]..block.hi[1] {
+                for x in block.lo[0]..block.hi[0] {
+                    let xl = x.saturating_sub(1);
+                    let xr = (x + 1).min(nx - 1);
+                    let mut count = 0;
+                    let mut push = |range: Range<usize>| {
+                        if !range.is_empty() {
+                            ahead[count] = range;
+                            count += 1;
+                        }
+                    };
+                    if self.dim == 3 {
+                        if y + 1 < ny {
+                            push(self.fluid_row(xl, xr, y + 1, z));
+                        }
+                        if z + 1 < nz {
+                            for yy in y.saturating_sub(1)..=(y + 1).min(ny - 1) {
+                                push(self.fluid_row(xl, xr, yy, z + 1));
+                            }
+                        }
+                    } else if y + 1 < ny {
+                        push(self.fluid_row(xl, xr, y + 1, 0));
+                    }
+                    let cell = self.fluid_row(x, x, y, z);
+                    let own_end = self.fluid_row(x, xr, y, z).end;
+                    for i in cell {
+                        visit(i, i + 1..own_end, &ahead[..count]);
+                    }
+                }
+            }
+        }
+    }
+
+    /// The ranges of fluid particles a block's sweep may write to: its own cells and the
+    /// cells ahead of them (the disjointness of one colour's blocks is tested on these).
+    pub fn half_sweep_write_set(&self, block: &CellBlock) -> Vec<Range<usize>> {
+        let [nx, ny, nz] = self.dims;
+        let x0 = block.lo[0].saturating_sub(1);
+        let x1 = block.hi[0].min(nx - 1);
+        let mut ranges = Vec::new();
+        let (y_lo, y_hi, z_lo, z_hi) = if self.dim == 3 {
+            (
+                block.lo[1].saturating_sub(1),
+                block.hi[1].min(ny - 1),
+                block.lo[2],
+                (block.lo[2] + 1).min(nz - 1),
+            )
+        } else {
+            (block.lo[1], (block.lo[1] + 1).min(ny - 1), 0, 0)
+        };
+        for z in z_lo..=z_hi {
+            for y in y_lo..=y_hi {
+                let range = self.fluid_row(x0, x1, y, z);
+                if !range.is_empty() {
+                    ranges.push(range);
+                }
+            }
+        }
+        ranges
+    }
+}
+
 /// `x.floor() as i64` without the libm call that `f64::floor` becomes on a baseline x86-64
 /// target (it showed as 1.6 % of a time step): truncate, then step down for negative
 /// non-integers. NaN gives 0 and infinities saturate, as with `floor() as i64`.

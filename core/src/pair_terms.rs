@@ -39,16 +39,31 @@ pub struct PairData<V: Vector> {
     pub mu: f64,
 }
 
-/// A viscous acceleration on particle i from particle j.
+/// A viscous acceleration on particle i from particle j, in the momentum-conserving form
+/// `dv_i/dt += m_j f_ij`, `dv_j/dt −= m_i f_ij`, so the pass that visits each pair once
+/// ([`crate::force`]) gives both particles their share of one evaluation.
 pub trait ViscosityTerm<V: Vector>: Copy + Send + Sync + 'static {
-    /// Contribution to dv_i/dt.
-    fn acceleration(&self, pair: &PairData<V>) -> V;
+    /// `f_ij`, the pair's acceleration per unit mass of the partner (antisymmetric:
+    /// `f_ji = −f_ij`). Must not read `mass_j`.
+    fn pair_force(&self, pair: &PairData<V>) -> V;
+    /// Contribution to dv_i/dt: `m_j f_ij`.
+    #[inline(always)]
+    fn acceleration(&self, pair: &PairData<V>) -> V {
+        self.pair_force(pair) * pair.mass_j
+    }
 }
 
-/// A density-diffusion term added to dρ_i/dt (fluid–fluid pairs only).
+/// A density-diffusion term (fluid–fluid pairs only) in the conservative form
+/// `dρ_i/dt += φ_ij m_j/ρ_j`, `dρ_j/dt −= φ_ij m_i/ρ_i`.
 pub trait DiffusionTerm<V: Vector>: Copy + Send + Sync + 'static {
-    /// Contribution to dρ_i/dt.
-    fn density_rate(&self, pair: &PairData<V>) -> f64;
+    /// `φ_ij`, the pair's density flux (antisymmetric: `φ_ji = −φ_ij`). Must not read
+    /// `mass_j`.
+    fn density_flux(&self, pair: &PairData<V>) -> f64;
+    /// Contribution to dρ_i/dt: `φ_ij m_j/ρ_j`.
+    #[inline(always)]
+    fn density_rate(&self, pair: &PairData<V>) -> f64 {
+        self.density_flux(pair) * pair.mass_j / pair.density_j
+    }
 }
 
 /// No viscosity.
@@ -56,7 +71,7 @@ pub trait DiffusionTerm<V: Vector>: Copy + Send + Sync + 'static {
 pub struct NoViscosity;
 impl<V: Vector> ViscosityTerm<V> for NoViscosity {
     #[inline(always)]
-    fn acceleration(&self, _: &PairData<V>) -> V {
+    fn pair_force(&self, _: &PairData<V>) -> V {
         V::ZERO
     }
 }
@@ -72,7 +87,7 @@ pub struct ArtificialViscosity {
 }
 impl<V: Vector> ViscosityTerm<V> for ArtificialViscosity {
     #[inline(always)]
-    fn acceleration(&self, p: &PairData<V>) -> V {
+    fn pair_force(&self, p: &PairData<V>) -> V {
         // Only approaching pairs (μ_ij < 0) are damped. min(μ, 0) makes Π vanish for the
         // others without a branch: approaching and receding pairs alternate unpredictably,
         // and a mispredicted branch per pair cost more than the arithmetic it skipped.
@@ -80,7 +95,7 @@ impl<V: Vector> ViscosityTerm<V> for ArtificialViscosity {
         let c_mean = 0.5 * (p.sound_speed_i + p.sound_speed_j);
         let rho_mean = 0.5 * (p.density_i + p.density_j);
         let pi = (-self.alpha * c_mean * mu + self.beta * mu * mu) / rho_mean;
-        p.gradient * (-p.mass_j * pi)
+        p.gradient * (-pi)
     }
 }
 
@@ -93,9 +108,8 @@ pub struct LaminarViscosity {
 }
 impl<V: Vector> ViscosityTerm<V> for LaminarViscosity {
     #[inline(always)]
-    fn acceleration(&self, p: &PairData<V>) -> V {
-        let coef = p.mass_j
-            * 4.0
+    fn pair_force(&self, p: &PairData<V>) -> V {
+        let coef = 4.0
             * self.kinematic_viscosity
             * p.offset.dot(p.gradient)
             * p.inverse_softened_distance_squared
@@ -139,7 +153,7 @@ impl WallFriction {
 pub struct NoDiffusion;
 impl<V: Vector> DiffusionTerm<V> for NoDiffusion {
     #[inline(always)]
-    fn density_rate(&self, _: &PairData<V>) -> f64 {
+    fn density_flux(&self, _: &PairData<V>) -> f64 {
         0.0
     }
 }
@@ -157,13 +171,13 @@ pub struct DensityDiffusion<V: Vector> {
 }
 impl<V: Vector> DiffusionTerm<V> for DensityDiffusion<V> {
     #[inline(always)]
-    fn density_rate(&self, p: &PairData<V>) -> f64 {
+    fn density_flux(&self, p: &PairData<V>) -> f64 {
         // ρ_j − ρ_i of a fluid at hydrostatic rest: (ρ0 g / c0²)·(x_j − x_i).
         let hydrostatic = -self.hydrostatic_gradient.dot(p.offset);
         let difference = p.density_j - p.density_i - hydrostatic;
         // (x_j − x_i)·∇_i W_ij = −x_ij·∇_i W_ij (positive for a decreasing kernel).
         let projection = -p.offset.dot(p.gradient) * p.inverse_softened_distance_squared;
-        self.coefficient * 2.0 * difference * projection * p.mass_j / p.density_j
+        self.coefficient * 2.0 * difference * projection
     }
 }
 

@@ -561,9 +561,18 @@ impl OutputSchedule {
         time >= self.end - self.eps
     }
 
-    /// The time the simulation may advance to before the next output.
+    /// The time of the next gauge row.
+    fn next_gauge_time(&self) -> f64 {
+        self.gauges_written as f64 * self.gauge_interval
+    }
+
+    /// The time the simulation may advance to before the next output that is landed on:
+    /// VTK frames, free surfaces and the end. Gauge rows are not landed on: a step that
+    /// passes a row's time has the gauges read before and after it, and the row is
+    /// interpolated linearly in time between the two ([`DueOutputs::write`]). Landing on
+    /// every row cost one extra step per row, most of them tiny (down to 1e-7 s).
     fn next_stop(&self) -> f64 {
-        let mut limit = (self.gauges_written as f64 * self.gauge_interval).min(self.end);
+        let mut limit = self.end;
         if self.vtk_interval > 0.0 {
             limit = limit.min(self.vtk_written as f64 * self.vtk_interval);
         }
@@ -599,6 +608,8 @@ fn drive<V: Vector>(
         .is_some_and(|m| crate::scene::motion_reach(&**m, run.schedule.end) > 0.0);
     let started = Instant::now();
     let mut last_flush = started;
+    // The gauges' readings before the last step, when it passed a gauge row's time.
+    let mut before_step: Option<(f64, Vec<Option<f64>>)> = None;
     let failure = loop {
         let output_start = Instant::now();
         let mut outputs = DueOutputs {
@@ -608,7 +619,7 @@ fn drive<V: Vector>(
             gauges: &mut run.gauges,
             diagnostics: &mut run.diagnostics,
         };
-        let energy_failure = outputs.write(&sim, forced)?;
+        let energy_failure = outputs.write(&sim, before_step.take(), forced)?;
         if energy_failure.is_some() {
             sim.stage_times.output += output_start.elapsed();
             break energy_failure;
@@ -639,7 +650,12 @@ fn drive<V: Vector>(
             break Some(interrupted);
         }
         let time_before = sim.time;
-        let dt = match sim.advance(run.schedule.next_stop()) {
+        let stop = run.schedule.next_stop();
+        // A step that will pass the next gauge row's time: the gauges are read now, and the
+        // row is interpolated after the step.
+        before_step = (run.schedule.next_gauge_time() < sim.next_step_end(stop) - run.schedule.eps)
+            .then(|| (sim.time, measure_gauges(scene, &sim, &mut run.gauges)));
+        let dt = match sim.advance(stop) {
             Ok(dt) => dt,
             Err(e) => break Some(e),
         };
@@ -1200,6 +1216,36 @@ impl SampledGauges {
     }
 }
 
+/// Every gauge's reading of the simulation's current state.
+fn measure_gauges<V: Vector>(
+    scene: &Scene,
+    sim: &Simulation<V>,
+    gauges: &mut [Box<dyn Gauge<V>>],
+) -> Vec<Option<f64>> {
+    let force = &*sim.system.force;
+    let kernel = |r: f64| force.kernel_value(r);
+    let view = gauge_view(scene, sim, &kernel);
+    gauges.iter_mut().map(|g| g.measure(&view)).collect()
+}
+
+/// Readings `weight` of the way from `earlier` to `later` (0: earlier, 1: later); a gauge
+/// with no value at one end reads the nearer end's value.
+fn interpolate_readings(
+    earlier: &[Option<f64>],
+    later: &[Option<f64>],
+    weight: f64,
+) -> Vec<Option<f64>> {
+    earlier
+        .iter()
+        .zip(later)
+        .map(|(&a, &b)| match (a, b) {
+            (Some(a), Some(b)) => Some(a + (b - a) * weight),
+            _ if weight < 0.5 => a,
+            _ => b,
+        })
+        .collect()
+}
+
 /// The outputs due at the simulation's current time, and what they write into.
 struct DueOutputs<'a, V: Vector> {
     scene: &'a Scene,
@@ -1210,23 +1256,39 @@ struct DueOutputs<'a, V: Vector> {
 }
 
 impl<V: Vector> DueOutputs<'_, V> {
-    /// Writes the gauge row, free surfaces and VTK frame due now. Returns the energy
-    /// watchdog's failure: without a driving motion the mechanical energy can only fall, so
-    /// growth beyond 5 % of Σ m g H is an instability.
-    fn write(&mut self, sim: &Simulation<V>, forced: bool) -> Result<Option<RunError>, Error> {
+    /// Writes the gauge rows, free surfaces and VTK frame due now. A gauge row whose time
+    /// the last step passed is interpolated linearly between the readings `before` the step
+    /// (time, values) and now; where one of the two has no value, the nearer one is taken.
+    /// Returns the energy watchdog's failure: without a driving motion the mechanical
+    /// energy can only fall, so growth beyond 5 % of Σ m g H is an instability.
+    fn write(
+        &mut self,
+        sim: &Simulation<V>,
+        before: Option<(f64, Vec<Option<f64>>)>,
+        forced: bool,
+    ) -> Result<Option<RunError>, Error> {
         let force = &*sim.system.force;
         let kernel = |r: f64| force.kernel_value(r);
         let view = gauge_view(self.scene, sim, &kernel);
         let mut failure = None;
         if self.schedule.gauge_row_due(sim.time) {
-            let values: Vec<Option<f64>> =
-                self.gauges.iter_mut().map(|g| g.measure(&view)).collect();
-            self.folder.gauge_row(sim.time, &values)?;
+            let now: Vec<Option<f64>> = self.gauges.iter_mut().map(|g| g.measure(&view)).collect();
+            while self.schedule.gauge_row_due(sim.time) {
+                let t = self.schedule.next_gauge_time();
+                let values = match &before {
+                    Some((t0, earlier)) if sim.time - t > self.schedule.eps && sim.time > *t0 => {
+                        let weight = ((t - t0) / (sim.time - t0)).clamp(0.0, 1.0);
+                        interpolate_readings(earlier, &now, weight)
+                    }
+                    _ => now.clone(),
+                };
+                self.folder.gauge_row(t, &values)?;
+                self.schedule.gauges_written += 1;
+            }
             sample_diagnostics(&view, self.diagnostics);
-            if self.schedule.gauges_written == 0 {
+            if self.schedule.gauges_written == 1 {
                 self.diagnostics.initial_mass = self.diagnostics.final_mass;
             }
-            self.schedule.gauges_written += 1;
             if !forced {
                 failure = sim.check_energy(self.diagnostics.energy_drift).err();
             }

@@ -33,7 +33,7 @@ const SPH_SECTIONS: [(&str, &str); 10] = [
 ];
 
 /// Keys inside shared sections with no VOF meaning.
-const SPH_KEYS: [(&str, &str, &str); 10] = [
+const SPH_KEYS: [(&str, &str, &str); 11] = [
     ("physics", "sound_speed", "the SPH sound speed (the VOF fluids are incompressible)"),
     ("physics", "sound_speed_factor", "the SPH sound speed (the VOF fluids are incompressible)"),
     ("run", "cfl", "the SPH CFL number; the VOF time step is set by vof.courant"),
@@ -41,6 +41,7 @@ const SPH_KEYS: [(&str, &str, &str); 10] = [
     ("run", "busy_workers", "SPH worker threads; the VOF solver runs on one thread"),
     ("run", "fixed_time_step", "the SPH fixed time step; the VOF step follows vof.courant and vof.dt_max"),
     ("run", "density_band", "the SPH density watchdog"),
+    ("run", "pair_traversal", "the SPH interaction pass's pair traversal"),
     ("output", "fields", "the SPH VTK particle fields; the VOF .vti files hold volume_fraction, pressure, solid and velocity"),
     ("output", "include_walls", "SPH wall particles in the VTK files"),
     ("output", "precision", "the SPH VTK precision; the VOF .vti fields are Float32"),

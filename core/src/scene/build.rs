@@ -39,7 +39,10 @@ impl Scene {
 
     /// The interaction-pass parameters.
     pub fn force_spec(&self) -> ForceSpec {
-        ForceSpec::new(&self.resolved(), self.viscosity, self.density_diffusion)
+        ForceSpec {
+            traversal: self.run.pair_traversal,
+            ..ForceSpec::new(&self.resolved(), self.viscosity, self.density_diffusion)
+        }
     }
 
     /// Builds the 2D simulation. The scene must have `dimension = 2` and be validated

@@ -116,6 +116,12 @@ pub struct RunControl {
     /// `ressac run --restart` continues it (0 or absent: none; see [`crate::checkpoint`]).
     #[serde(default)]
     pub checkpoint_interval: f64,
+    /// How the interaction pass visits the fluid pairs: `"Auto"` (default: the faster one
+    /// for the dimension), `"HalfStencil"` (each pair once, both particles get their share)
+    /// or `"Gather"` (each particle sums over all its neighbours). The results differ only
+    /// by rounding ([`crate::force::PairTraversal`]).
+    #[serde(default)]
+    pub pair_traversal: crate::force::PairTraversal,
 }
 fn default_wall_guard() -> bool {
     true

@@ -302,13 +302,34 @@ impl<V: Vector> Simulation<V> {
         self.system.evaluate(self.time)
     }
 
-    /// Advances one step, not beyond `limit` (an output time).
-    pub fn advance(&mut self, limit: f64) -> Result<f64, RunError> {
-        // A step ends on the next velocity jump of the tank frame.
+    /// The time step [`Simulation::advance`] will take towards `limit`: the adaptive (or
+    /// fixed) step, cut to end on `limit` or on the next velocity jump of the tank frame
+    /// when it would pass them. Also the step's criterion and whether it was cut.
+    fn planned_step(&self, limit: f64) -> (f64, TimeStepCriterion, bool) {
         let limit = match self.velocity_jumps.get(self.next_velocity_jump) {
             Some(&(t, _)) if t < limit => t,
             _ => limit,
         };
+        let (dt, which) = match self.system.parameters.fixed_time_step {
+            Some(dt) => (dt, TimeStepCriterion::Fixed),
+            None => self.adaptive_time_step(),
+        };
+        let remaining = limit - self.time;
+        if remaining > 0.0 && dt >= remaining * (1.0 - 1e-9) {
+            (remaining, which, true)
+        } else {
+            (dt, which, false)
+        }
+    }
+
+    /// The time the next [`Simulation::advance`] towards `limit` will reach (what gauges
+    /// sampled between steps need to know before the step).
+    pub fn next_step_end(&self, limit: f64) -> f64 {
+        self.time + self.planned_step(limit).0
+    }
+
+    /// Advances one step, not beyond `limit` (an output time).
+    pub fn advance(&mut self, limit: f64) -> Result<f64, RunError> {
         let step_start = Instant::now();
         let integrator = &mut self.integrator;
         self.system
@@ -321,22 +342,18 @@ impl<V: Vector> Simulation<V> {
             .map_err(|i| outside_domain(&self.system, self.step, self.time, i))?;
         let sorted = Instant::now();
         self.stage_times.neighbour_search += sorted - step_start;
-        let (mut dt, which) = match self.system.parameters.fixed_time_step {
-            Some(dt) => {
-                // Every fixed step counts as fixed, also when cut to land on an output time.
-                self.time_steps.fixed += 1;
-                (dt, TimeStepCriterion::Fixed)
-            }
-            None => self.adaptive_time_step(),
-        };
+        // The sort does not change the step: it reads the last evaluation's statistics.
+        let (dt, which, cut) = self.planned_step(limit);
         // The collapse watchdog reads the adaptive step, before it is cut to land on an
         // output time (a short output interval is not a collapse; a fixed step is chosen).
         if which != TimeStepCriterion::Fixed {
-            self.check_time_step(dt)?;
+            self.check_time_step(self.adaptive_time_step().0)?;
         }
-        let remaining = limit - self.time;
-        if remaining > 0.0 && dt >= remaining * (1.0 - 1e-9) {
-            dt = remaining;
+        if which == TimeStepCriterion::Fixed {
+            // Every fixed step counts as fixed, also when cut to land on an output time.
+            self.time_steps.fixed += 1;
+        }
+        if cut {
             self.time_steps.output_bound += 1;
         } else {
             self.time_steps.count(which);

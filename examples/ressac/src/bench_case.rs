@@ -81,6 +81,7 @@ pub fn hard_coded_pass(
                 * (spec.reference_density
                     / (spec.reference_sound_speed * spec.reference_sound_speed)),
         },
+        traversal: spec.traversal.resolve(2),
         description: String::new(),
     }
 }

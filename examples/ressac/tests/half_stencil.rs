@@ -1,0 +1,213 @@
+//! The half-stencil sweep of the interaction pass (each fluid pair evaluated once, both
+//! particles given their share) against the gather (each pair evaluated from both sides):
+//! the same dv/dt, dρ/dt, neighbour counts and time-step quantities on a moving 2D dam break
+//! and a 3D dam break against a box, the blocks of one colour writing disjoint particles,
+//! every pair met exactly once, and bitwise the same results on 1 and 2 threads.
+
+use ressac_core::force::{ForceModel, PassOutput, PassStats};
+use ressac_core::neighbours::{brute_force_pairs, CellGrid};
+use ressac_core::simulation::Simulation;
+use ressac_core::vector::Vector;
+use ressac_core::{DVec2, DVec3, Scene};
+use ressac_examples::scenes::scene_text;
+use ressac_examples::{link_plugins, recommended_set};
+
+fn scene(text: &str, overrides: &[String]) -> Scene {
+    link_plugins();
+    let mut all = recommended_set().expect("the recommended set parses");
+    all.extend(overrides.iter().cloned());
+    Scene::from_toml(text, &all).expect("the scene parses")
+}
+
+/// The 2D dam break at a/20, advanced to t = 0.15 s (the surge is running, the
+/// neighbourhoods are disordered).
+fn dam_break_2d(traversal: &str) -> (Scene, Simulation<DVec2>) {
+    let s = scene(
+        scene_text("dam_break.toml"),
+        &[
+            "resolution.spacing=0.0073".into(),
+            format!("run.pair_traversal=\"{traversal}\""),
+        ],
+    );
+    let mut sim = s.build_2d().expect("the dam break builds");
+    while sim.time < 0.15 {
+        sim.advance(0.15).expect("the dam break runs");
+    }
+    (s, sim)
+}
+
+/// The SPHERIC 2 dam break against a box at dx = 0.08 m, advanced to t = 0.1 s.
+fn dam_break_3d(traversal: &str) -> (Scene, Simulation<DVec3>) {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scenes/spheric2_dam_break_3d.toml"
+    ))
+    .expect("the SPHERIC 2 scene is shipped");
+    let s = scene(
+        &text,
+        &[
+            "resolution.spacing=0.08".into(),
+            format!("run.pair_traversal=\"{traversal}\""),
+        ],
+    );
+    let mut sim = s.build_3d().expect("the 3D scene builds");
+    while sim.time < 0.1 {
+        sim.advance(0.1).expect("the 3D scene runs");
+    }
+    (s, sim)
+}
+
+struct Evaluation<V> {
+    acceleration: Vec<V>,
+    density_rate: Vec<f64>,
+    neighbours: Vec<u32>,
+    stats: PassStats,
+}
+
+fn evaluate<V: Vector>(force: &dyn ForceModel<V>, sim: &Simulation<V>) -> Evaluation<V> {
+    let n = sim.system.particles.position.len();
+    let mut out = Evaluation {
+        acceleration: vec![V::ZERO; n],
+        density_rate: vec![0.0; n],
+        neighbours: vec![0; n],
+        stats: PassStats::default(),
+    };
+    let input = sim
+        .system
+        .pass_input(sim.system.body_acceleration(sim.time));
+    out.stats = force.evaluate(
+        &input,
+        &mut PassOutput {
+            acceleration: &mut out.acceleration,
+            density_rate: &mut out.density_rate,
+            neighbours: &mut out.neighbours,
+        },
+    );
+    out
+}
+
+/// The two traversals on one state: the same sums to rounding, the same counts.
+fn assert_same_sums<V: Vector>(gather: &Evaluation<V>, half: &Evaluation<V>, nf: usize) {
+    let scale_a = gather.acceleration[..nf]
+        .iter()
+        .map(|a| a.norm())
+        .fold(0.0, f64::max);
+    let scale_d = gather.density_rate[..nf]
+        .iter()
+        .map(|d| d.abs())
+        .fold(0.0, f64::max);
+    assert!(
+        scale_a > 1.0 && scale_d > 1.0,
+        "a moving flow: {scale_a} {scale_d}"
+    );
+    for i in 0..nf {
+        let da = (gather.acceleration[i] - half.acceleration[i]).norm();
+        let dd = (gather.density_rate[i] - half.density_rate[i]).abs();
+        assert!(
+            da <= 1e-11 * scale_a && dd <= 1e-11 * scale_d,
+            "particle {i}: dv/dt {:?} against {:?}, dρ/dt {} against {}",
+            gather.acceleration[i],
+            half.acceleration[i],
+            gather.density_rate[i],
+            half.density_rate[i]
+        );
+    }
+    assert_eq!(gather.neighbours[..nf], half.neighbours[..nf]);
+    assert_eq!(gather.stats.interactions, half.stats.interactions);
+    assert_eq!(gather.stats.min_neighbours, half.stats.min_neighbours);
+    let relative = |a: f64, b: f64| (a - b).abs() / a.abs().max(1e-300);
+    assert!(relative(gather.stats.max_signal_speed, half.stats.max_signal_speed) < 1e-12);
+    assert!(relative(gather.stats.max_acceleration, half.stats.max_acceleration) < 1e-11);
+}
+
+fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("a thread pool")
+        .install(f)
+}
+
+fn assert_bitwise<V: Vector>(a: &Evaluation<V>, b: &Evaluation<V>) {
+    assert!(
+        a.acceleration == b.acceleration,
+        "dv/dt differs between thread counts"
+    );
+    assert!(
+        a.density_rate
+            .iter()
+            .zip(&b.density_rate)
+            .all(|(x, y)| x.to_bits() == y.to_bits()),
+        "dρ/dt differs between thread counts"
+    );
+    assert_eq!(a.stats, b.stats);
+}
+
+#[test]
+fn half_stencil_sweep_gives_the_gather_sums_in_2d_on_any_thread_count() {
+    let (_, gather_sim) = dam_break_2d("Gather");
+    let (_, half_sim) = dam_break_2d("HalfStencil");
+    let nf = gather_sim.system.particles.fluid_count;
+    // Both traversals on the gather run's state.
+    let gather = evaluate(&*gather_sim.system.force, &gather_sim);
+    let half = evaluate(&*half_sim.system.force, &gather_sim);
+    assert_same_sums(&gather, &half, nf);
+    let one = in_pool(1, || evaluate(&*half_sim.system.force, &gather_sim));
+    let two = in_pool(2, || evaluate(&*half_sim.system.force, &gather_sim));
+    assert_bitwise(&one, &two);
+    assert_bitwise(&one, &half);
+}
+
+#[test]
+fn half_stencil_sweep_gives_the_gather_sums_in_3d_on_any_thread_count() {
+    let (_, gather_sim) = dam_break_3d("Gather");
+    let (_, half_sim) = dam_break_3d("HalfStencil");
+    let nf = gather_sim.system.particles.fluid_count;
+    let gather = evaluate(&*gather_sim.system.force, &gather_sim);
+    let half = evaluate(&*half_sim.system.force, &gather_sim);
+    assert_same_sums(&gather, &half, nf);
+    let one = in_pool(1, || evaluate(&*half_sim.system.force, &gather_sim));
+    let two = in_pool(2, || evaluate(&*half_sim.system.force, &gather_sim));
+    assert_bitwise(&one, &two);
+}
+
+/// Every pair of the stencil once, and the blocks of one colour write disjoint particles.
+fn check_sweep<V: Vector>(grid: &CellGrid, positions: &[V], nf: usize, radius: f64) {
+    let mut found = Vec::new();
+    for phase in grid.half_sweep_phases() {
+        let mut owner = vec![usize::MAX; nf];
+        for (b, block) in phase.iter().enumerate() {
+            for range in grid.half_sweep_write_set(block) {
+                for k in range {
+                    assert_eq!(owner[k], usize::MAX, "particle {k} written by two blocks");
+                    owner[k] = b;
+                }
+            }
+            grid.for_each_half_stencil(block, |i, own, ahead| {
+                for j in std::iter::once(own).chain(ahead.iter().cloned()).flatten() {
+                    assert_eq!(owner[i], b, "particle {i} outside its block's write set");
+                    assert_eq!(owner[j], b, "particle {j} outside the block's write set");
+                    if (positions[i] - positions[j]).norm_squared() < radius * radius {
+                        found.push((i.min(j), i.max(j)));
+                    }
+                }
+            });
+        }
+    }
+    found.sort_unstable();
+    let expected = brute_force_pairs(&positions[..nf], radius);
+    assert_eq!(found.len(), expected.len(), "pairs met once each");
+    assert_eq!(found, expected);
+}
+
+#[test]
+fn half_stencil_blocks_meet_every_pair_once_and_write_disjoint_particles() {
+    let (_, sim) = dam_break_2d("HalfStencil");
+    let nf = sim.system.particles.fluid_count;
+    let radius = sim.system.force.support_radius();
+    check_sweep(&sim.system.grid, &sim.system.particles.position, nf, radius);
+    let (_, sim) = dam_break_3d("HalfStencil");
+    let nf = sim.system.particles.fluid_count;
+    let radius = sim.system.force.support_radius();
+    check_sweep(&sim.system.grid, &sim.system.particles.position, nf, radius);
+}
