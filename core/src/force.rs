@@ -344,6 +344,8 @@ struct PairContext<V: Vector> {
     sound_speed: f64,
     /// p_i / ρ_i².
     pressure_term: f64,
+    /// m_i / ρ_i.
+    volume: f64,
 }
 
 /// The sums of one fluid particle over its neighbours.
@@ -391,6 +393,9 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         // surface or in spray) that moves towards a wall particle takes no suction from it
         // (the wall models keep the wall's own pressure ≥ 0); without this, spray in tension
         // is drawn into a wall. Moving away, the tension holds it as the fluid around it would.
+        // One division for 1/ρ_j and 1/(ρ_i + ρ_j): r = 1/(ρ_j (ρ_i + ρ_j)).
+        let density_sum = i.density + rho_j;
+        let reciprocal = 1.0 / (rho_j * density_sum);
         let own_term = if FLUID || relative_velocity.dot(offset) >= 0.0 {
             i.pressure_term
         } else {
@@ -406,6 +411,8 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
             density_i: i.density,
             density_j: rho_j,
             mass_j: m_j,
+            inverse_density_j: density_sum * reciprocal,
+            inverse_density_sum: rho_j * reciprocal,
             sound_speed_i: i.sound_speed,
             sound_speed_j: input.sound_speed[j],
             smoothing_length: h,
@@ -447,6 +454,7 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
             density: input.density[i],
             sound_speed: input.sound_speed[i],
             pressure_term: input.pressure_term[i],
+            volume: input.mass[i] / input.density[i],
         }
     }
 
@@ -544,6 +552,9 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         // Continuity, eq. (14): v_ij·∇_i W_ij is the same seen from j (both factors change
         // sign).
         let divergence = relative_velocity.dot(gradient);
+        // One division for 1/ρ_j and 1/(ρ_i + ρ_j): r = 1/(ρ_j (ρ_i + ρ_j)).
+        let density_sum = i.density + rho_j;
+        let reciprocal = 1.0 / (rho_j * density_sum);
         let pair = PairData {
             offset,
             distance_squared: r2,
@@ -553,6 +564,8 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
             density_i: i.density,
             density_j: rho_j,
             mass_j: m_j,
+            inverse_density_j: density_sum * reciprocal,
+            inverse_density_sum: rho_j * reciprocal,
             sound_speed_i: i.sound_speed,
             sound_speed_j: c_j,
             smoothing_length: h,
@@ -564,17 +577,10 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         let flux = self.diffusion.density_flux(&pair);
         sums.neighbours += 1;
         sums.acceleration += force * m_j;
-        sums.density_rate += m_j * divergence + flux * (m_j / rho_j);
+        sums.density_rate += m_j * divergence + flux * (m_j * pair.inverse_density_j);
         // SAFETY: j lies in a cell ahead of i's, which only this block writes in this phase
         // (`CellGrid::half_sweep_phases`).
-        unsafe {
-            shared.add(
-                j,
-                force * -mass_i,
-                mass_i * divergence - flux * (mass_i / i.density),
-                1,
-            )
-        };
+        unsafe { shared.add(j, force * -mass_i, mass_i * divergence - flux * i.volume, 1) };
     }
 
     /// Sweeps one block of the half-stencil sweep: every pair whose first particle lies in

@@ -29,6 +29,10 @@ pub struct PairData<V: Vector> {
     pub density_j: f64,
     /// m_j.
     pub mass_j: f64,
+    /// 1/ρ_j.
+    pub inverse_density_j: f64,
+    /// 1/(ρ_i + ρ_j).
+    pub inverse_density_sum: f64,
     /// c_i.
     pub sound_speed_i: f64,
     /// c_j.
@@ -62,7 +66,7 @@ pub trait DiffusionTerm<V: Vector>: Copy + Send + Sync + 'static {
     /// Contribution to dρ_i/dt: `φ_ij m_j/ρ_j`.
     #[inline(always)]
     fn density_rate(&self, pair: &PairData<V>) -> f64 {
-        self.density_flux(pair) * pair.mass_j / pair.density_j
+        self.density_flux(pair) * pair.mass_j * pair.inverse_density_j
     }
 }
 
@@ -93,8 +97,8 @@ impl<V: Vector> ViscosityTerm<V> for ArtificialViscosity {
         // and a mispredicted branch per pair cost more than the arithmetic it skipped.
         let mu = p.mu.min(0.0);
         let c_mean = 0.5 * (p.sound_speed_i + p.sound_speed_j);
-        let rho_mean = 0.5 * (p.density_i + p.density_j);
-        let pi = (-self.alpha * c_mean * mu + self.beta * mu * mu) / rho_mean;
+        // 1/ρ̄ = 2/(ρ_i + ρ_j).
+        let pi = (-self.alpha * c_mean * mu + self.beta * mu * mu) * (2.0 * p.inverse_density_sum);
         p.gradient * (-pi)
     }
 }
@@ -113,7 +117,7 @@ impl<V: Vector> ViscosityTerm<V> for LaminarViscosity {
             * self.kinematic_viscosity
             * p.offset.dot(p.gradient)
             * p.inverse_softened_distance_squared
-            / (p.density_i + p.density_j);
+            * p.inverse_density_sum;
         p.relative_velocity * coef
     }
 }
