@@ -1,8 +1,10 @@
 //! Kernel properties: normalisation in 1D, 2D and 3D, lattice moments (partition of unity,
 //! zero gradient sum, −I first moment), gradient consistency, positivity and compact support.
 
+use ressac_core::catalogue::catalogue;
 use ressac_core::kernel::{DynKernel, Kernel, KernelEval};
 use ressac_core::testing::{gradient_consistency, lattice_moments, radial_integral};
+use ressac_core::DVec3;
 use ressac_kernels::{CubicSpline, QuinticSpline, WendlandC2};
 
 fn kernels() -> Vec<(&'static str, Box<dyn DynKernel>)> {
@@ -158,4 +160,145 @@ fn shape_derivative_over_q_matches_the_derivative_for_every_kernel() {
     check("CubicSpline", CubicSpline);
     check("WendlandC2", WendlandC2);
     check("QuinticSpline", QuinticSpline);
+}
+
+/// The lattice sums at the centre particle i of a finite 3D cubic block of particles of
+/// spacing dx, through the pair loop's [`KernelEval`] (value and gradient factor, `DVec3`
+/// positions): `Σ V_j W_ij`, `Σ V_j ∇_i W_ij` and `Σ V_j (x_j − x_i) ⊗ ∇_j W_ij` (with
+/// `∇_j W_ij = −∇_i W_ij`), V_j = dx³. The block reaches one spacing past the support on
+/// every side, so i is interior.
+fn interior_sums_3d<K: Kernel>(kernel: K, h_over_dx: f64) -> (f64, DVec3, [[f64; 3]; 3]) {
+    let dx = 0.01;
+    let h = h_over_dx * dx;
+    let eval = KernelEval::new(kernel, h, 3);
+    let reach = (eval.radius / dx).ceil() as i64 + 1;
+    let volume = dx * dx * dx;
+    // An offset origin, so the sums do not rely on x_i = 0.
+    let x_i = DVec3::new(0.37, -0.21, 0.05);
+    let (mut sum_w, mut sum_gradient, mut moment) = (0.0, DVec3::ZERO, [[0.0; 3]; 3]);
+    for a in -reach..=reach {
+        for b in -reach..=reach {
+            for c in -reach..=reach {
+                let x_j = x_i + dx * DVec3::new(a as f64, b as f64, c as f64);
+                let x_ij = x_i - x_j;
+                let r = x_ij.length();
+                sum_w += volume * eval.value(r);
+                // ∇_i W_ij = F(r) x_ij, as in the pair loop.
+                let gradient_i = eval.gradient_factor(r) * x_ij;
+                sum_gradient += volume * gradient_i;
+                let (x_ji, gradient_j) = (-x_ij, -gradient_i);
+                for (p, row) in moment.iter_mut().enumerate() {
+                    for (q, entry) in row.iter_mut().enumerate() {
+                        *entry += volume * x_ji[p] * gradient_j[q];
+                    }
+                }
+            }
+        }
+    }
+    (sum_w, sum_gradient, moment)
+}
+
+/// What is wrong with the 3D interior sums of `kernel` at h = `h_over_dx` dx: each sum
+/// against its continuous value (1, 0, −I) within `tolerance`; empty when all hold.
+fn interior_sum_errors<K: Kernel>(kernel: K, h_over_dx: f64, tolerance: f64) -> Vec<String> {
+    let (sum_w, sum_gradient, moment) = interior_sums_3d(kernel, h_over_dx);
+    let mut errors = Vec::new();
+    if (sum_w - 1.0).abs() > tolerance {
+        errors.push(format!("Σ V W = {sum_w}"));
+    }
+    // By the lattice's symmetry the gradient sum vanishes to rounding; the scale is the
+    // largest single term, V |∇W| ~ V σ / h⁴.
+    let gradient_scale = 0.01f64.powi(3) / (h_over_dx * 0.01).powi(4);
+    if sum_gradient.abs().max_element() > 1e-12 * gradient_scale {
+        errors.push(format!("Σ V ∇W = {sum_gradient}"));
+    }
+    for (p, row) in moment.iter().enumerate() {
+        for (q, entry) in row.iter().enumerate() {
+            let expected = if p == q { -1.0 } else { 0.0 };
+            if (entry - expected).abs() > tolerance {
+                errors.push(format!("moment[{p}][{q}] = {entry}"));
+            }
+        }
+    }
+    errors
+}
+
+/// Every shipped kernel, by the names the plugin registry holds: a kernel added to the crate
+/// and registered without being added here fails the interior-sum test below.
+fn shipped_kernel_names() -> Vec<String> {
+    ressac_kernels::link();
+    let group = catalogue()
+        .into_iter()
+        .find(|g| g.role == "kernel")
+        .expect("a kernel group");
+    let mut names: Vec<String> = group.plugins.into_iter().map(|p| p.name).collect();
+    names.sort();
+    names
+}
+
+/// Tolerances of the 3D interior sums (|Σ V W − 1| and each moment entry against −I), per
+/// kernel at h = 1.3 dx and 1.6 dx. Measured (`Σ V W − 1`, `moment[0][0] + 1`): cubic spline
+/// −2.7e-3, 6.5e-3 at 1.3 and 2.2e-3, 6.7e-4 at 1.6; quintic spline −1.2e-4, 1.7e-4 and
+/// 8.3e-5, 1.4e-4; Wendland C2 9.5e-3, 2.1e-2 and 2.7e-3, 1.1e-4. Each tolerance is about
+/// 1.5 × the larger error, so a 3D normalisation constant off by more than 3 % (the 2D
+/// constant, or a constant for the support-h scaling, are off by 30 % and more) fails.
+fn interior_tolerances(name: &str) -> [(f64, f64); 2] {
+    match name {
+        "CubicSpline" => [(1.3, 1.0e-2), (1.6, 4.0e-3)],
+        "QuinticSpline" => [(1.3, 1.0e-3), (1.6, 1.0e-3)],
+        "WendlandC2" => [(1.3, 3.0e-2), (1.6, 5.0e-3)],
+        other => panic!("no tolerance for kernel {other}"),
+    }
+}
+
+/// The failures of `kernel` (named `name`) at both spacings.
+fn interior_failures<K: Kernel>(name: &str, kernel: K) -> Vec<String> {
+    let mut failures = Vec::new();
+    for (h_over_dx, tolerance) in interior_tolerances(name) {
+        let errors = interior_sum_errors(kernel, h_over_dx, tolerance);
+        if !errors.is_empty() {
+            failures.push(format!("{name} 3D h/dx {h_over_dx}: {}", errors.join(", ")));
+        }
+    }
+    failures
+}
+
+#[test]
+fn every_shipped_kernel_sums_to_one_with_zero_gradient_and_minus_identity_in_3d() {
+    assert_eq!(
+        shipped_kernel_names(),
+        ["CubicSpline", "QuinticSpline", "WendlandC2"],
+        "a kernel is registered that this test does not check"
+    );
+    let mut failures = interior_failures("CubicSpline", CubicSpline);
+    failures.extend(interior_failures("QuinticSpline", QuinticSpline));
+    failures.extend(interior_failures("WendlandC2", WendlandC2));
+    assert!(failures.is_empty(), "{failures:?}");
+}
+
+#[test]
+fn the_interior_sums_catch_a_3d_normalisation_off_by_three_percent() {
+    // Each shipped kernel's shape with its 3D constant 3 % high, and 3 % low: every one
+    // fails the interior sums at one spacing at least.
+    #[derive(Clone, Copy, Debug)]
+    struct Scaled<K: Kernel>(K, f64);
+    impl<K: Kernel> Kernel for Scaled<K> {
+        fn support(&self) -> f64 {
+            self.0.support()
+        }
+        fn shape(&self, q: f64) -> f64 {
+            self.0.shape(q)
+        }
+        fn shape_derivative(&self, q: f64) -> f64 {
+            self.0.shape_derivative(q)
+        }
+        fn normalisation(&self, dim: usize) -> f64 {
+            self.0.normalisation(dim) * if dim == 3 { self.1 } else { 1.0 }
+        }
+    }
+    for factor in [1.03, 0.97] {
+        assert!(!interior_failures("CubicSpline", Scaled(CubicSpline, factor)).is_empty());
+        assert!(!interior_failures("QuinticSpline", Scaled(QuinticSpline, factor)).is_empty());
+        assert!(!interior_failures("WendlandC2", Scaled(WendlandC2, factor)).is_empty());
+    }
 }
