@@ -402,3 +402,49 @@ fn still_water_in_3d_stays_hydrostatic_with_the_dynamic_wall_models() {
         assert!((level - DEPTH).abs() <= 0.5 * DX, "{wall}: level {level} m");
     }
 }
+
+#[test]
+fn every_kernel_keeps_3d_still_water_in_the_tank_and_hydrostatic() {
+    // Every registered kernel but the scene's own (Wendland C2, run by the tests above),
+    // generalised walls, h = 1.3 dx, 0.3 s. Measured floor means over 0.2-0.3 s: cubic
+    // spline +2.1 %, quintic spline +2.0 % (Wendland C2 +3.2 %).
+    link_plugins();
+    let kernels = ressac_core::catalogue::catalogue()
+        .into_iter()
+        .find(|g| g.role == "kernel")
+        .expect("a kernel group")
+        .plugins;
+    assert!(kernels.len() >= 3, "{kernels:?}");
+    let mut readings = Vec::new();
+    for kernel in kernels.iter().map(|k| k.name.as_str()) {
+        if kernel == "WendlandC2" {
+            continue;
+        }
+        let overrides = [format!("kernel.type=\"{kernel}\"")];
+        let scene = Scene::from_toml(&still_water_3d("GeneralisedWall", 0.3), &overrides).unwrap();
+        let dir = temp_dir(&format!("still-water-3d-{kernel}"));
+        let outcome = run_scene(&scene, &dir, &mut |_| {}).expect("run");
+        assert!(outcome.failure.is_none(), "{kernel}: {:?}", outcome.failure);
+        assert_eq!(
+            outcome.summary.diagnostics.max_particles_outside_tank, 0,
+            "{kernel}: particles through a wall"
+        );
+        let table = gauges(&dir);
+        let expected = 1000.0 * 9.81 * DEPTH;
+        let floor = late_mean(&table, "p_floor", 0.2);
+        readings.push((kernel.to_string(), floor / expected - 1.0));
+        let level = late_mean(&table, "level", 0.2);
+        assert!(
+            (level - DEPTH).abs() <= 0.5 * DX,
+            "{kernel}: level {level} m"
+        );
+    }
+    eprintln!("floor pressure against ρ g d: {readings:?}");
+    for (kernel, error) in &readings {
+        assert!(
+            error.abs() < 0.04,
+            "{kernel}: floor {:+.2} % (all: {readings:?})",
+            100.0 * error
+        );
+    }
+}
