@@ -8,7 +8,7 @@ mod common;
 use common::*;
 use ressac_core::run::run_scene;
 use ressac_core::Scene;
-use ressac_examples::link_plugins;
+use ressac_examples::{link_plugins, metrics};
 
 const DEPTH: f64 = 0.06;
 const DX: f64 = 0.01;
@@ -447,4 +447,73 @@ fn every_kernel_keeps_3d_still_water_in_the_tank_and_hydrostatic() {
             100.0 * error
         );
     }
+}
+
+/// The front of `dir`'s run, every gauge row.
+fn front_of(dir: &std::path::Path) -> Vec<(f64, f64)> {
+    gauges(dir).series("x_front")
+}
+
+#[test]
+fn quasi_2d_dam_break_follows_the_2d_front_and_martin_moyce() {
+    // `quasi_2d_dam_break_3d.toml` (free-slip walls, 8 dx wide) against the 2D dam break
+    // with Ressac's set and the same wall setting, both coarsened to a/10 and run to 0.3 s.
+    // For speed the 3D tank is 0.3 m high and open (the water stays below 2a until then).
+    // Measured at a/10: the fronts 0.030 a apart (RMS), shifted error against Martin & Moyce
+    // 0.054 (2D: 0.053); the targets at a/20 (0.02 a, 0.09) are measured in docs/3d.md
+    // (0.013 a, 0.059).
+    link_plugins();
+    let a = 0.146;
+    let dx = a / 10.0;
+    let width = 8.0 * dx;
+    let common = [
+        format!("resolution.spacing={dx}"),
+        "run.end_time=0.3".to_string(),
+        "run.threads=1".to_string(),
+        "output.surface_times=[]".to_string(),
+    ];
+    let mut flat: Vec<String> = ressac_examples::recommended_set().unwrap();
+    flat.extend(common.iter().cloned());
+    flat.extend(["wall.free_slip=true".into(), "output.vtk_interval=0".into()]);
+    let scene_2d = ressac_examples::load_scene(&scenes().join("dam_break.toml"), &flat).unwrap();
+    let dir_2d = temp_dir("quasi-2d-reference");
+    let outcome = run_scene(&scene_2d, &dir_2d, &mut |_| {}).expect("2D run");
+    assert!(outcome.failure.is_none(), "2D: {:?}", outcome.failure);
+
+    let mut thin: Vec<String> = common.to_vec();
+    thin.extend([
+        format!("tank.size=[0.584, {width}, 0.3]"),
+        "tank.roof=false".into(),
+        format!(
+            "fluid=[{{min=[0.0, 0.0, 0.0], max=[{a}, {width}, {}]}}]",
+            2.0 * a
+        ),
+    ]);
+    let path = scenes().join("quasi_2d_dam_break_3d.toml");
+    let scene_3d = ressac_examples::load_scene(&path, &thin).unwrap();
+    assert_eq!(scene_3d.dimension, 3);
+    let dir_3d = temp_dir("quasi-2d");
+    let outcome = run_scene(&scene_3d, &dir_3d, &mut |_| {}).expect("3D run");
+    assert!(outcome.failure.is_none(), "3D: {:?}", outcome.failure);
+    assert_eq!(outcome.summary.diagnostics.max_particles_outside_tank, 0);
+
+    let (front_2d, front_3d) = (front_of(&dir_2d), front_of(&dir_3d));
+    let apart = metrics::rms_difference(&front_3d, &front_2d, 0.3).expect("common times") / a;
+    let error = metrics::front_error(&front_3d, a, 9.81, 0.584).expect("front data");
+    let error_2d = metrics::front_error(&front_2d, a, 9.81, 0.584).expect("front data");
+    eprintln!(
+        "quasi-2D front {apart:.4} a from 2D; shifted error {:.4} (2D {:.4})",
+        error.shifted, error_2d.shifted
+    );
+    assert_eq!(
+        error.reached, 14,
+        "every station inside the tank is reached"
+    );
+    assert!(apart < 0.035, "the fronts are {apart:.4} a apart (RMS)");
+    assert!(
+        error.shifted <= 0.09,
+        "shifted front error {} (T units), 2D {}",
+        error.shifted,
+        error_2d.shifted
+    );
 }
