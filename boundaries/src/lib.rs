@@ -27,7 +27,7 @@ pub use motions::tabulated::{Tabulated, TabulatedFile};
 pub use walls::dynamic_boundary::DynamicBoundary;
 pub use walls::generalised_wall::GeneralisedWall;
 pub use walls::modified_dynamic_boundary::ModifiedDynamicBoundary;
-pub use walls::repulsive_wall::RepulsiveWall;
+pub use walls::repulsive_wall::{flat_wall_sum, RepulsiveWall};
 
 /// Forces the linker to keep this crate's plugin registrations.
 pub fn link() {}

@@ -68,7 +68,9 @@
 //!   [`reorder_strided`].
 //! - **Wall model.** [`WallModel::boundary_in_sums`] says whether wall particles enter the
 //!   SPH sums; [`WallModel::prepare`] sets their pressure, density and velocity before the
-//!   pass; [`WallModel::add_forces`] adds accelerations (m/s²) to fluid particles after it.
+//!   pass; [`WallModel::add_forces`] adds accelerations (m/s²) to fluid particles after it,
+//!   and [`WallModel::potential_energy`] gives their potential energy when they derive from
+//!   one (the energy watchdog counts it).
 //!   [`WallPlugin::build_2d`] checks the parameters and returns the model or a
 //!   [`SceneError`].
 //! - **Gauge.** [`Gauge::measure`] returns one number per gauge time, or `None` for an empty
@@ -466,6 +468,7 @@
 //! [`WallModel::boundary_in_sums`]: crate::wall::WallModel::boundary_in_sums
 //! [`WallModel::prepare`]: crate::wall::WallModel::prepare
 //! [`WallModel::add_forces`]: crate::wall::WallModel::add_forces
+//! [`WallModel::potential_energy`]: crate::wall::WallModel::potential_energy
 //! [`WallModel::needs_viscous_velocity`]: crate::wall::WallModel::needs_viscous_velocity
 //! [`WallPrepare`]: crate::wall::WallPrepare
 //! [`WallForces`]: crate::wall::WallForces

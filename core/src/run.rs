@@ -405,7 +405,11 @@ pub struct WallPenetration {
 /// Share of the fluid particles left out of a sample's density variation.
 pub const OUTLIER_SHARE: f64 = 0.01;
 
-fn sample_diagnostics<V: Vector>(view: &GaugeView<V>, diagnostics: &mut Diagnostics) {
+fn sample_diagnostics<V: Vector>(
+    view: &GaugeView<V>,
+    wall_energy: f64,
+    diagnostics: &mut Diagnostics,
+) {
     let p = view.particles;
     let rho0 = view.reference_density;
     let size = view.tank_size;
@@ -414,8 +418,9 @@ fn sample_diagnostics<V: Vector>(view: &GaugeView<V>, diagnostics: &mut Diagnost
     variations.clear();
     let mut outside = 0;
     let slack = 0.5 * view.spacing;
-    // Mechanical energy Σ ½ m v² − m g·x (laboratory frame) and mass, in the same pass.
-    let mut energy = 0.0;
+    // Mechanical energy Σ ½ m v² − m g·x (laboratory frame) and mass, in the same pass, plus
+    // the potential energy of the wall model's forces (repulsive walls).
+    let mut energy = wall_energy;
     let mut mass = 0.0;
     for i in 0..p.fluid_count {
         let v = (p.density[i] / rho0 - 1.0).abs();
@@ -1222,7 +1227,7 @@ impl<V: Vector> DueOutputs<'_, V> {
             let values: Vec<Option<f64>> =
                 self.gauges.iter_mut().map(|g| g.measure(&view)).collect();
             self.folder.gauge_row(sim.time, &values)?;
-            sample_diagnostics(&view, self.diagnostics);
+            sample_diagnostics(&view, sim.system.wall_potential_energy(), self.diagnostics);
             if self.schedule.gauges_written == 0 {
                 self.diagnostics.initial_mass = self.diagnostics.final_mass;
             }

@@ -485,8 +485,9 @@ impl From<&TimeStepStats> for TimeStepSummary {
 /// Diagnostics sampled at gauge times.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct DiagnosticsSummary {
-    /// Change of the mechanical energy Σ ½ m v² − m g·x at the end, relative to Σ m |g| H
-    /// (H the tank height).
+    /// Change of the mechanical energy Σ ½ m v² − m g·x (plus the potential energy of a wall
+    /// model's forces, for repulsive walls) at the end, relative to Σ m |g| H (H the tank
+    /// height).
     pub energy_drift: f64,
     /// The largest such change over the run.
     pub max_energy_growth: f64,

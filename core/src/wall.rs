@@ -110,6 +110,13 @@ pub trait WallModel<V: Vector>: Send + Sync {
     fn prepare(&self, _context: &mut WallPrepare<V>) {}
     /// Adds wall forces to the fluid accelerations (`acceleration[..fluid_count]`).
     fn add_forces(&self, _context: &WallForces<V>, _acceleration: &mut [V]) {}
+    /// The potential energy (J) of the forces of [`WallModel::add_forces`], when they derive
+    /// from one: the energy watchdog and `diagnostics.energy_drift` count it with the
+    /// mechanical energy, so that a wall force giving back the energy it stored does not
+    /// read as growth. The default (no wall forces) is zero.
+    fn potential_energy(&self, _context: &WallForces<V>) -> f64 {
+        0.0
+    }
 }
 
 /// A wall model named in a scene file (`[wall] type = "DynamicBoundary"`).

@@ -325,6 +325,28 @@ impl<V: Vector> OdeSystem for SphSystem<V> {
     }
 }
 
+impl<V: Vector> SphSystem<V> {
+    /// The potential energy of the wall model's forces at the current positions
+    /// ([`WallModel::potential_energy`]), over the neighbour grid of the last evaluation.
+    pub fn wall_potential_energy(&self) -> f64 {
+        let force = &*self.force;
+        let kernel = |r: f64| force.kernel_value(r);
+        let p = &self.particles;
+        let forces = WallForces {
+            grid: &self.grid,
+            fluid_count: p.fluid_count,
+            position: &p.position,
+            velocity: &p.velocity,
+            mass: &p.mass,
+            spacing: self.parameters.physical.spacing,
+            sound_speed: self.parameters.physical.sound_speed,
+            kernel: &kernel,
+            support_radius: force.support_radius(),
+        };
+        self.wall.potential_energy(&forces)
+    }
+}
+
 /// `term = p / ρ²`, the pressure factor of the momentum equation's symmetric form
 /// (Monaghan 1992).
 fn pressure_terms(term: &mut [f64], pressure: &[f64], rho: &[f64]) {

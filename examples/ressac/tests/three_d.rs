@@ -377,12 +377,20 @@ fn a_stopped_3d_run_writes_its_failure_neighbourhood_in_3d() {
 }
 
 #[test]
-fn still_water_in_3d_stays_hydrostatic_with_the_dynamic_wall_models() {
+fn still_water_in_3d_stays_hydrostatic_with_every_other_wall_model() {
     // The generalised walls are the test above. Measured over 0.2-0.3 s: floor +2.8 %
-    // (dynamic boundary), +3.3 % (modified dynamic boundary). The repulsive walls are not
-    // here: in 3D still water they stop on the energy watchdog at t = 0.04 s.
+    // (dynamic boundary), +3.3 % (modified dynamic boundary). The repulsive walls push the
+    // water off every wall (their force does not follow the local pressure) and it bounces
+    // on them with a period of about 0.2 s: level 0.062-0.073 m, floor +9.8 % and level +0.53 dx
+    // over 0.2-0.3 s; their kernel is truncated at the wall, the 2D
+    // still water is off by more (docs/validation.md). Before their potential energy was
+    // counted the energy watchdog stopped them at t = 0.04 s (docs/3d.md).
     link_plugins();
-    for wall in ["DynamicBoundary", "ModifiedDynamicBoundary"] {
+    for (wall, pressure_tolerance, level_tolerance) in [
+        ("DynamicBoundary", 0.04, 0.5 * DX),
+        ("ModifiedDynamicBoundary", 0.04, 0.5 * DX),
+        ("RepulsiveWall", 0.15, 1.0 * DX),
+    ] {
         let scene = Scene::from_toml(&still_water_3d(wall, 0.3), &[]).unwrap();
         let dir = temp_dir(&format!("still-water-3d-{wall}"));
         let outcome = run_scene(&scene, &dir, &mut |_| {}).expect("run");
@@ -391,15 +399,22 @@ fn still_water_in_3d_stays_hydrostatic_with_the_dynamic_wall_models() {
             outcome.summary.diagnostics.max_particles_outside_tank, 0,
             "{wall}: particles through a wall"
         );
+        // No energy from nowhere: the mechanical energy (with the repulsive walls' potential)
+        // does not grow by more than 0.5 % of m g H.
+        let growth = outcome.summary.diagnostics.max_energy_growth;
+        assert!(growth < 5e-3, "{wall}: energy grew by {growth}");
         let table = gauges(&dir);
         let expected = 1000.0 * 9.81 * DEPTH;
         let floor = late_mean(&table, "p_floor", 0.2);
         assert!(
-            (floor / expected - 1.0).abs() < 0.04,
+            (floor / expected - 1.0).abs() < pressure_tolerance,
             "{wall}: floor {floor:.1} Pa, ρ g d = {expected:.1} Pa"
         );
         let level = late_mean(&table, "level", 0.2);
-        assert!((level - DEPTH).abs() <= 0.5 * DX, "{wall}: level {level} m");
+        assert!(
+            (level - DEPTH).abs() <= level_tolerance,
+            "{wall}: level {level} m"
+        );
     }
 }
 
