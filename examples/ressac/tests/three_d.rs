@@ -8,7 +8,7 @@ mod common;
 use common::*;
 use ressac_core::run::run_scene;
 use ressac_core::Scene;
-use ressac_examples::link_plugins;
+use ressac_examples::{link_plugins, metrics};
 
 const DEPTH: f64 = 0.06;
 const DX: f64 = 0.01;
@@ -377,12 +377,20 @@ fn a_stopped_3d_run_writes_its_failure_neighbourhood_in_3d() {
 }
 
 #[test]
-fn still_water_in_3d_stays_hydrostatic_with_the_dynamic_wall_models() {
+fn still_water_in_3d_stays_hydrostatic_with_every_other_wall_model() {
     // The generalised walls are the test above. Measured over 0.2-0.3 s: floor +2.8 %
-    // (dynamic boundary), +3.3 % (modified dynamic boundary). The repulsive walls are not
-    // here: in 3D still water they stop on the energy watchdog at t = 0.04 s.
+    // (dynamic boundary), +3.3 % (modified dynamic boundary). The repulsive walls push the
+    // water off every wall (their force does not follow the local pressure) and it bounces
+    // on them with a period of about 0.2 s: level 0.062-0.073 m, floor +9.8 % and level +0.53 dx
+    // over 0.2-0.3 s; their kernel is truncated at the wall, the 2D
+    // still water is off by more (docs/validation.md). Before their potential energy was
+    // counted the energy watchdog stopped them at t = 0.04 s (docs/3d.md).
     link_plugins();
-    for wall in ["DynamicBoundary", "ModifiedDynamicBoundary"] {
+    for (wall, pressure_tolerance, level_tolerance) in [
+        ("DynamicBoundary", 0.04, 0.5 * DX),
+        ("ModifiedDynamicBoundary", 0.04, 0.5 * DX),
+        ("RepulsiveWall", 0.15, 1.0 * DX),
+    ] {
         let scene = Scene::from_toml(&still_water_3d(wall, 0.3), &[]).unwrap();
         let dir = temp_dir(&format!("still-water-3d-{wall}"));
         let outcome = run_scene(&scene, &dir, &mut |_| {}).expect("run");
@@ -391,14 +399,136 @@ fn still_water_in_3d_stays_hydrostatic_with_the_dynamic_wall_models() {
             outcome.summary.diagnostics.max_particles_outside_tank, 0,
             "{wall}: particles through a wall"
         );
+        // No energy from nowhere: the mechanical energy (with the repulsive walls' potential)
+        // does not grow by more than 0.5 % of m g H.
+        let growth = outcome.summary.diagnostics.max_energy_growth;
+        assert!(growth < 5e-3, "{wall}: energy grew by {growth}");
         let table = gauges(&dir);
         let expected = 1000.0 * 9.81 * DEPTH;
         let floor = late_mean(&table, "p_floor", 0.2);
         assert!(
-            (floor / expected - 1.0).abs() < 0.04,
+            (floor / expected - 1.0).abs() < pressure_tolerance,
             "{wall}: floor {floor:.1} Pa, ρ g d = {expected:.1} Pa"
         );
         let level = late_mean(&table, "level", 0.2);
-        assert!((level - DEPTH).abs() <= 0.5 * DX, "{wall}: level {level} m");
+        assert!(
+            (level - DEPTH).abs() <= level_tolerance,
+            "{wall}: level {level} m"
+        );
     }
+}
+
+#[test]
+fn every_kernel_keeps_3d_still_water_in_the_tank_and_hydrostatic() {
+    // Every registered kernel but the scene's own (Wendland C2, run by the tests above),
+    // generalised walls, h = 1.3 dx, 0.3 s. Measured floor means over 0.2-0.3 s: cubic
+    // spline +2.1 %, quintic spline +2.0 % (Wendland C2 +3.2 %).
+    link_plugins();
+    let kernels = ressac_core::catalogue::catalogue()
+        .into_iter()
+        .find(|g| g.role == "kernel")
+        .expect("a kernel group")
+        .plugins;
+    assert!(kernels.len() >= 3, "{kernels:?}");
+    let mut readings = Vec::new();
+    for kernel in kernels.iter().map(|k| k.name.as_str()) {
+        if kernel == "WendlandC2" {
+            continue;
+        }
+        let overrides = [format!("kernel.type=\"{kernel}\"")];
+        let scene = Scene::from_toml(&still_water_3d("GeneralisedWall", 0.3), &overrides).unwrap();
+        let dir = temp_dir(&format!("still-water-3d-{kernel}"));
+        let outcome = run_scene(&scene, &dir, &mut |_| {}).expect("run");
+        assert!(outcome.failure.is_none(), "{kernel}: {:?}", outcome.failure);
+        assert_eq!(
+            outcome.summary.diagnostics.max_particles_outside_tank, 0,
+            "{kernel}: particles through a wall"
+        );
+        let table = gauges(&dir);
+        let expected = 1000.0 * 9.81 * DEPTH;
+        let floor = late_mean(&table, "p_floor", 0.2);
+        readings.push((kernel.to_string(), floor / expected - 1.0));
+        let level = late_mean(&table, "level", 0.2);
+        assert!(
+            (level - DEPTH).abs() <= 0.5 * DX,
+            "{kernel}: level {level} m"
+        );
+    }
+    eprintln!("floor pressure against ρ g d: {readings:?}");
+    for (kernel, error) in &readings {
+        assert!(
+            error.abs() < 0.04,
+            "{kernel}: floor {:+.2} % (all: {readings:?})",
+            100.0 * error
+        );
+    }
+}
+
+/// The front of `dir`'s run, every gauge row.
+fn front_of(dir: &std::path::Path) -> Vec<(f64, f64)> {
+    gauges(dir).series("x_front")
+}
+
+#[test]
+fn quasi_2d_dam_break_follows_the_2d_front_and_martin_moyce() {
+    // `quasi_2d_dam_break_3d.toml` (free-slip walls, 8 dx wide) against the 2D dam break
+    // with Ressac's set and the same wall setting, both coarsened to a/10 and run to 0.3 s.
+    // For speed the 3D tank is 0.3 m high and open (the water stays below 2a until then).
+    // Measured at a/10: the fronts 0.030 a apart (RMS), shifted error against Martin & Moyce
+    // 0.054 (2D: 0.053); the targets at a/20 (0.02 a, 0.09) are measured in docs/3d.md
+    // (0.013 a, 0.059).
+    link_plugins();
+    let a = 0.146;
+    let dx = a / 10.0;
+    let width = 8.0 * dx;
+    let common = [
+        format!("resolution.spacing={dx}"),
+        "run.end_time=0.3".to_string(),
+        "run.threads=1".to_string(),
+        "output.surface_times=[]".to_string(),
+    ];
+    let mut flat: Vec<String> = ressac_examples::recommended_set().unwrap();
+    flat.extend(common.iter().cloned());
+    flat.extend(["wall.free_slip=true".into(), "output.vtk_interval=0".into()]);
+    let scene_2d = ressac_examples::load_scene(&scenes().join("dam_break.toml"), &flat).unwrap();
+    let dir_2d = temp_dir("quasi-2d-reference");
+    let outcome = run_scene(&scene_2d, &dir_2d, &mut |_| {}).expect("2D run");
+    assert!(outcome.failure.is_none(), "2D: {:?}", outcome.failure);
+
+    let mut thin: Vec<String> = common.to_vec();
+    thin.extend([
+        format!("tank.size=[0.584, {width}, 0.3]"),
+        "tank.roof=false".into(),
+        format!(
+            "fluid=[{{min=[0.0, 0.0, 0.0], max=[{a}, {width}, {}]}}]",
+            2.0 * a
+        ),
+    ]);
+    let path = scenes().join("quasi_2d_dam_break_3d.toml");
+    let scene_3d = ressac_examples::load_scene(&path, &thin).unwrap();
+    assert_eq!(scene_3d.dimension, 3);
+    let dir_3d = temp_dir("quasi-2d");
+    let outcome = run_scene(&scene_3d, &dir_3d, &mut |_| {}).expect("3D run");
+    assert!(outcome.failure.is_none(), "3D: {:?}", outcome.failure);
+    assert_eq!(outcome.summary.diagnostics.max_particles_outside_tank, 0);
+
+    let (front_2d, front_3d) = (front_of(&dir_2d), front_of(&dir_3d));
+    let apart = metrics::rms_difference(&front_3d, &front_2d, 0.3).expect("common times") / a;
+    let error = metrics::front_error(&front_3d, a, 9.81, 0.584).expect("front data");
+    let error_2d = metrics::front_error(&front_2d, a, 9.81, 0.584).expect("front data");
+    eprintln!(
+        "quasi-2D front {apart:.4} a from 2D; shifted error {:.4} (2D {:.4})",
+        error.shifted, error_2d.shifted
+    );
+    assert_eq!(
+        error.reached, 14,
+        "every station inside the tank is reached"
+    );
+    assert!(apart < 0.035, "the fronts are {apart:.4} a apart (RMS)");
+    assert!(
+        error.shifted <= 0.09,
+        "shifted front error {} (T units), 2D {}",
+        error.shifted,
+        error_2d.shifted
+    );
 }
