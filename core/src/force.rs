@@ -375,17 +375,11 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         if FLUID && j == i.index {
             return;
         }
-        let h = i.smoothing_length;
         sums.neighbours += 1;
-        let r = r2.sqrt();
-        let gradient = offset * self.kernel.gradient_factor(r);
-        let relative_velocity = i.velocity - input.velocity[j];
-        let rho_j = input.density[j];
-        let m_j = input.mass[j];
-        // 1/(r² + η²), shared by μ_ij and the pair terms.
-        let inverse_softened = 1.0 / (r2 + i.softening_squared);
-        let mu = h * relative_velocity.dot(offset) * inverse_softened;
-        sums.max_mu = sums.max_mu.max(mu.abs());
+        let pair = self.pair_data(input, i, j, offset, r2);
+        let (gradient, relative_velocity, m_j) =
+            (pair.gradient, pair.relative_velocity, pair.mass_j);
+        sums.max_mu = sums.max_mu.max(pair.mu.abs());
         // Continuity, eq. (14).
         sums.density_rate += m_j * relative_velocity.dot(gradient);
         // Momentum, eq. (13).
@@ -393,31 +387,13 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         // surface or in spray) that moves towards a wall particle takes no suction from it
         // (the wall models keep the wall's own pressure ≥ 0); without this, spray in tension
         // is drawn into a wall. Moving away, the tension holds it as the fluid around it would.
-        // One division for 1/ρ_j and 1/(ρ_i + ρ_j): r = 1/(ρ_j (ρ_i + ρ_j)).
-        let density_sum = i.density + rho_j;
-        let reciprocal = 1.0 / (rho_j * density_sum);
         let own_term = if FLUID || relative_velocity.dot(offset) >= 0.0 {
             i.pressure_term
         } else {
             i.pressure_term.max(0.0)
         };
         sums.acceleration -= gradient * (m_j * (own_term + input.pressure_term[j]));
-        let pair = PairData {
-            offset,
-            distance_squared: r2,
-            inverse_softened_distance_squared: inverse_softened,
-            gradient,
-            relative_velocity,
-            density_i: i.density,
-            density_j: rho_j,
-            mass_j: m_j,
-            inverse_density_j: density_sum * reciprocal,
-            inverse_density_sum: rho_j * reciprocal,
-            sound_speed_i: i.sound_speed,
-            sound_speed_j: input.sound_speed[j],
-            smoothing_length: h,
-            mu,
-        };
+        let (h, inverse_softened) = (i.smoothing_length, pair.inverse_softened_distance_squared);
         if FLUID {
             sums.acceleration += self.viscosity.acceleration(&pair);
             sums.density_rate += self.diffusion.density_rate(&pair);
@@ -519,6 +495,43 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         (acceleration, sums.density_rate, stats)
     }
 
+    /// Everything the pair terms read about the pair (i, j), j a fluid or a wall particle.
+    #[inline(always)]
+    fn pair_data<V: Vector>(
+        &self,
+        input: &PassInput<V>,
+        i: &PairContext<V>,
+        j: usize,
+        offset: V,
+        r2: f64,
+    ) -> PairData<V> {
+        let h = i.smoothing_length;
+        let gradient = offset * self.kernel.gradient_factor(r2.sqrt());
+        let relative_velocity = i.velocity - input.velocity[j];
+        let rho_j = input.density[j];
+        // 1/(r² + η²), shared by μ_ij and the pair terms.
+        let inverse_softened = 1.0 / (r2 + i.softening_squared);
+        // One division for 1/ρ_j and 1/(ρ_i + ρ_j): r = 1/(ρ_j (ρ_i + ρ_j)).
+        let density_sum = i.density + rho_j;
+        let reciprocal = 1.0 / (rho_j * density_sum);
+        PairData {
+            offset,
+            distance_squared: r2,
+            inverse_softened_distance_squared: inverse_softened,
+            gradient,
+            relative_velocity,
+            density_i: i.density,
+            density_j: rho_j,
+            mass_j: input.mass[j],
+            inverse_density_j: density_sum * reciprocal,
+            inverse_density_sum: rho_j * reciprocal,
+            sound_speed_i: i.sound_speed,
+            sound_speed_j: input.sound_speed[j],
+            smoothing_length: h,
+            mu: h * relative_velocity.dot(offset) * inverse_softened,
+        }
+    }
+
     /// The fluid pair (i, j) of the half-stencil sweep, evaluated once: i's share goes to
     /// `sums`, j's to `shared`. The same terms as [`FusedPass::add_pair`] for a fluid j, in
     /// their two-sided form; `sums.max_mu` holds the largest `max(c_i, c_j) + |μ_ij|` (the
@@ -539,38 +552,14 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         Vis: ViscosityTerm<V>,
         Diff: DiffusionTerm<V>,
     {
-        let h = i.smoothing_length;
-        let r = r2.sqrt();
-        let gradient = offset * self.kernel.gradient_factor(r);
-        let relative_velocity = i.velocity - input.velocity[j];
-        let rho_j = input.density[j];
-        let m_j = input.mass[j];
-        let c_j = input.sound_speed[j];
-        let inverse_softened = 1.0 / (r2 + i.softening_squared);
-        let mu = h * relative_velocity.dot(offset) * inverse_softened;
-        sums.max_mu = sums.max_mu.max(i.sound_speed.max(c_j) + mu.abs());
+        let pair = self.pair_data(input, i, j, offset, r2);
+        let (gradient, m_j) = (pair.gradient, pair.mass_j);
+        sums.max_mu = sums
+            .max_mu
+            .max(i.sound_speed.max(pair.sound_speed_j) + pair.mu.abs());
         // Continuity, eq. (14): v_ij·∇_i W_ij is the same seen from j (both factors change
         // sign).
-        let divergence = relative_velocity.dot(gradient);
-        // One division for 1/ρ_j and 1/(ρ_i + ρ_j): r = 1/(ρ_j (ρ_i + ρ_j)).
-        let density_sum = i.density + rho_j;
-        let reciprocal = 1.0 / (rho_j * density_sum);
-        let pair = PairData {
-            offset,
-            distance_squared: r2,
-            inverse_softened_distance_squared: inverse_softened,
-            gradient,
-            relative_velocity,
-            density_i: i.density,
-            density_j: rho_j,
-            mass_j: m_j,
-            inverse_density_j: density_sum * reciprocal,
-            inverse_density_sum: rho_j * reciprocal,
-            sound_speed_i: i.sound_speed,
-            sound_speed_j: c_j,
-            smoothing_length: h,
-            mu,
-        };
+        let divergence = pair.relative_velocity.dot(gradient);
         // Momentum, eq. (13), and viscosity: dv_i/dt += m_j f_ij, dv_j/dt −= m_i f_ij.
         let force = gradient * -(i.pressure_term + input.pressure_term[j])
             + self.viscosity.pair_force(&pair);

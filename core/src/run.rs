@@ -655,7 +655,7 @@ fn drive<V: Vector>(
             break Some(interrupted);
         }
         let time_before = sim.time;
-        let stop = run.schedule.next_stop();
+        let stop = run.schedule.next_stop().min(checkpoints.next_time());
         // A step that will pass the next gauge row's time: the gauges are read now, and the
         // row is interpolated after the step.
         before_step = (run.schedule.next_gauge_time() < sim.next_step_end(stop) - run.schedule.eps)
@@ -953,7 +953,17 @@ impl Checkpointing {
     }
 
     fn due(&self, time: f64) -> bool {
-        self.interval > 0.0 && time >= (self.passed + 1) as f64 * self.interval - self.eps
+        self.interval > 0.0 && time >= self.next_time() - self.eps
+    }
+
+    /// The next checkpoint's time (infinite without an interval): the steps land on it, so
+    /// a checkpoint holds the state at a multiple of the interval.
+    fn next_time(&self) -> f64 {
+        if self.interval > 0.0 {
+            (self.passed + 1) as f64 * self.interval
+        } else {
+            f64::INFINITY
+        }
     }
 
     /// Writes `checkpoint.bin` of the run's current state through a temporary file, after

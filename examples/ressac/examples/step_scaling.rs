@@ -18,8 +18,8 @@
 //! Two more tables compare, the same way, the interaction pass built from the scene file
 //! (run-time plugin selection, `Box<dyn ForceModel>`) with the same plugins chosen in Rust
 //! code (`FusedPass<WendlandC2, ArtificialViscosity, DensityDiffusion>`), and the step with
-//! the full set against the step without density diffusion, without viscosity and without
-//! moving walls.
+//! the full set against the step without density diffusion, without viscosity, with the
+//! gather pass instead of the half-stencil sweep and without moving walls.
 //!
 //! `cargo run --release -p ressac-examples --example step_scaling -- [ROUNDS] [n,n,...]`
 //! (defaults: 20 rounds, n = 50,100,200 particles across the column, 2n² fluid particles).
@@ -140,6 +140,10 @@ fn leave_out(pool: &rayon::ThreadPool, rounds: usize) {
         (
             "dam break, no viscosity",
             bench_case::dam_break_with(100, &["viscosity={ type = \"None\" }"]).1,
+        ),
+        (
+            "dam break, gather pass (each pair from both sides)",
+            bench_case::dam_break_with(100, &["run.pair_traversal=\"Gather\""]).1,
         ),
     ];
     let walls: Vec<(&str, Simulation<DVec2>)> = vec![

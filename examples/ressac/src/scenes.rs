@@ -159,7 +159,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_recommended_set_is_the_seven_overrides_in_the_order_of_its_file() {
+    fn the_recommended_set_is_the_eight_overrides_in_the_order_of_its_file() {
         assert_eq!(
             recommended_set().unwrap(),
             [
@@ -169,6 +169,7 @@ mod tests {
                 "viscosity.alpha=0.1",
                 "density_diffusion.type=\"Fourtakas\"",
                 "density_diffusion.delta=0.1",
+                "run.cfl=0.5",
                 "wall.type=\"GeneralisedWall\"",
             ]
         );

@@ -143,32 +143,27 @@ fn assert_bitwise<V: Vector>(a: &Evaluation<V>, b: &Evaluation<V>) {
     assert_eq!(a.stats, b.stats);
 }
 
-#[test]
-fn half_stencil_sweep_gives_the_gather_sums_in_2d_on_any_thread_count() {
-    let (_, gather_sim) = dam_break_2d("Gather");
-    let (_, half_sim) = dam_break_2d("HalfStencil");
+/// Both traversals on the gather run's state give the same sums, and the half-stencil
+/// sweep the same bits on 1 and 2 threads.
+fn check_traversals<V: Vector>(gather_sim: &Simulation<V>, half_sim: &Simulation<V>) {
     let nf = gather_sim.system.particles.fluid_count;
-    // Both traversals on the gather run's state.
-    let gather = evaluate(&*gather_sim.system.force, &gather_sim);
-    let half = evaluate(&*half_sim.system.force, &gather_sim);
+    let gather = evaluate(&*gather_sim.system.force, gather_sim);
+    let half = evaluate(&*half_sim.system.force, gather_sim);
     assert_same_sums(&gather, &half, nf);
-    let one = in_pool(1, || evaluate(&*half_sim.system.force, &gather_sim));
-    let two = in_pool(2, || evaluate(&*half_sim.system.force, &gather_sim));
+    let one = in_pool(1, || evaluate(&*half_sim.system.force, gather_sim));
+    let two = in_pool(2, || evaluate(&*half_sim.system.force, gather_sim));
     assert_bitwise(&one, &two);
     assert_bitwise(&one, &half);
 }
 
 #[test]
+fn half_stencil_sweep_gives_the_gather_sums_in_2d_on_any_thread_count() {
+    check_traversals(&dam_break_2d("Gather").1, &dam_break_2d("HalfStencil").1);
+}
+
+#[test]
 fn half_stencil_sweep_gives_the_gather_sums_in_3d_on_any_thread_count() {
-    let (_, gather_sim) = dam_break_3d("Gather");
-    let (_, half_sim) = dam_break_3d("HalfStencil");
-    let nf = gather_sim.system.particles.fluid_count;
-    let gather = evaluate(&*gather_sim.system.force, &gather_sim);
-    let half = evaluate(&*half_sim.system.force, &gather_sim);
-    assert_same_sums(&gather, &half, nf);
-    let one = in_pool(1, || evaluate(&*half_sim.system.force, &gather_sim));
-    let two = in_pool(2, || evaluate(&*half_sim.system.force, &gather_sim));
-    assert_bitwise(&one, &two);
+    check_traversals(&dam_break_3d("Gather").1, &dam_break_3d("HalfStencil").1);
 }
 
 /// Every pair of the stencil once, and the blocks of one colour write disjoint particles.
