@@ -304,8 +304,9 @@ impl<V: Vector> Simulation<V> {
 
     /// The time step [`Simulation::advance`] will take towards `limit`: the adaptive (or
     /// fixed) step, cut to end on `limit` or on the next velocity jump of the tank frame
-    /// when it would pass them. Also the step's criterion and whether it was cut.
-    fn planned_step(&self, limit: f64) -> (f64, TimeStepCriterion, bool) {
+    /// when it would pass them. Also the step's criterion, whether it was cut and the step
+    /// before the cut.
+    fn planned_step(&self, limit: f64) -> (f64, TimeStepCriterion, bool, f64) {
         let limit = match self.velocity_jumps.get(self.next_velocity_jump) {
             Some(&(t, _)) if t < limit => t,
             _ => limit,
@@ -316,9 +317,9 @@ impl<V: Vector> Simulation<V> {
         };
         let remaining = limit - self.time;
         if remaining > 0.0 && dt >= remaining * (1.0 - 1e-9) {
-            (remaining, which, true)
+            (remaining, which, true, dt)
         } else {
-            (dt, which, false)
+            (dt, which, false, dt)
         }
     }
 
@@ -343,11 +344,11 @@ impl<V: Vector> Simulation<V> {
         let sorted = Instant::now();
         self.stage_times.neighbour_search += sorted - step_start;
         // The sort does not change the step: it reads the last evaluation's statistics.
-        let (dt, which, cut) = self.planned_step(limit);
+        let (dt, which, cut, uncut) = self.planned_step(limit);
         // The collapse watchdog reads the adaptive step, before it is cut to land on an
         // output time (a short output interval is not a collapse; a fixed step is chosen).
         if which != TimeStepCriterion::Fixed {
-            self.check_time_step(self.adaptive_time_step().0)?;
+            self.check_time_step(uncut)?;
         }
         if which == TimeStepCriterion::Fixed {
             // Every fixed step counts as fixed, also when cut to land on an output time.
