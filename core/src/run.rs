@@ -1203,17 +1203,13 @@ impl SampledGauges {
         let view = gauge_view(scene, sim, &kernel);
         for g in &mut self.gauges {
             let now = (sim.time, gauges[g.index].measure(&view));
-            let (t0, v0) = g.previous.unwrap_or(now);
+            let earlier = g.previous.unwrap_or(now);
             loop {
                 let t = g.next as f64 * g.interval;
                 if t > now.0 + 1e-12 * now.0.max(1.0) {
                     break;
                 }
-                let value = match (v0, now.1) {
-                    (Some(a), Some(b)) if now.0 > t0 => Some(a + (b - a) * (t - t0) / (now.0 - t0)),
-                    (_, b) if (now.0 - t).abs() <= 1e-12 * now.0.max(1.0) => b,
-                    _ => None,
-                };
+                let value = reading_at(earlier, now, t);
                 let cell = value.map_or(String::new(), |v| format!("{v:.8e}"));
                 g.file.row([format!("{t:.9}"), cell])?;
                 g.next += 1;
@@ -1243,22 +1239,16 @@ fn measure_gauges<V: Vector>(
     gauges.iter_mut().map(|g| g.measure(&view)).collect()
 }
 
-/// Readings `weight` of the way from `earlier` to `later` (0: earlier, 1: later); a gauge
-/// with no value at one end reads the nearer end's value.
-fn interpolate_readings(
-    earlier: &[Option<f64>],
-    later: &[Option<f64>],
-    weight: f64,
-) -> Vec<Option<f64>> {
-    earlier
-        .iter()
-        .zip(later)
-        .map(|(&a, &b)| match (a, b) {
-            (Some(a), Some(b)) => Some(a + (b - a) * weight),
-            _ if weight < 0.5 => a,
-            _ => b,
-        })
-        .collect()
+/// A gauge's reading at `t` between two readings `earlier` and `later` (time, value),
+/// linear in time: `None` when one end has no value, unless `t` is the later end's time.
+/// Shared by the gauge rows and the gauges sampled at their own interval.
+fn reading_at(earlier: (f64, Option<f64>), later: (f64, Option<f64>), t: f64) -> Option<f64> {
+    let ((t0, v0), (t1, v1)) = (earlier, later);
+    match (v0, v1) {
+        (Some(a), Some(b)) if t1 > t0 => Some(a + (b - a) * (t - t0) / (t1 - t0)),
+        (_, b) if (t1 - t).abs() <= 1e-12 * t1.max(1.0) => b,
+        _ => None,
+    }
 }
 
 /// The outputs due at the simulation's current time, and what they write into.
@@ -1292,8 +1282,19 @@ impl<V: Vector> DueOutputs<'_, V> {
                 let t = self.schedule.next_gauge_time();
                 let values = match &before {
                     Some((t0, earlier)) if sim.time - t > self.schedule.eps && sim.time > *t0 => {
-                        let weight = ((t - t0) / (sim.time - t0)).clamp(0.0, 1.0);
-                        interpolate_readings(earlier, &now, weight)
+                        // A gauge with no value at one end reads the nearer end's.
+                        let nearer_is_earlier = t - t0 < sim.time - t;
+                        earlier
+                            .iter()
+                            .zip(&now)
+                            .map(|(&a, &b)| {
+                                reading_at((*t0, a), (sim.time, b), t).or(if nearer_is_earlier {
+                                    a
+                                } else {
+                                    b
+                                })
+                            })
+                            .collect()
                     }
                     _ => now.clone(),
                 };
