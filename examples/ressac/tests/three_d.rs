@@ -608,14 +608,13 @@ fn front_of(dir: &std::path::Path) -> Vec<(f64, f64)> {
 #[test]
 fn quasi_2d_dam_break_follows_the_2d_front_and_martin_moyce() {
     // `quasi_2d_dam_break_3d.toml` (free-slip walls, 8 dx wide) against the 2D dam break
-    // with Ressac's set and the same wall setting, both coarsened to a/10 and run to 0.3 s.
-    // For speed the 3D tank is 0.3 m high and open (the water stays below 2a until then).
-    // Measured at a/10: the fronts 0.030 a apart (RMS), shifted error against Martin & Moyce
-    // 0.054 (2D: 0.053); the targets at a/20 (0.02 a, 0.09) are measured in docs/3d.md
-    // (0.013 a, 0.059).
+    // with Ressac's set and the same wall setting, both at a/20 and run to 0.3 s: the
+    // targets of the 3D issue (fronts within 0.02 a RMS, shifted error against Martin & Moyce
+    // at most 0.09). For speed the 3D tank is 0.3 m high and open (the water stays below 2a
+    // until then).
     link_plugins();
     let a = 0.146;
-    let dx = a / 10.0;
+    let dx = a / 20.0;
     let width = 8.0 * dx;
     let common = [
         format!("resolution.spacing={dx}"),
@@ -660,7 +659,7 @@ fn quasi_2d_dam_break_follows_the_2d_front_and_martin_moyce() {
         error.reached, 14,
         "every station inside the tank is reached"
     );
-    assert!(apart < 0.035, "the fronts are {apart:.4} a apart (RMS)");
+    assert!(apart <= 0.02, "the fronts are {apart:.4} a apart (RMS)");
     assert!(
         error.shifted <= 0.09,
         "shifted front error {} (T units), 2D {}",
