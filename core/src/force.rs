@@ -55,7 +55,7 @@ const PAIR_BATCH: usize = 64;
 /// the blocks of one colour of the half-stencil sweep in parallel. Sound because the blocks
 /// of one colour write disjoint particles ([`CellGrid::half_sweep_phases`], tested in
 /// `tests/half_stencil.rs`) and nothing else touches the sums during a phase.
-struct SharedSums<V> {
+pub(crate) struct SharedSums<V> {
     acceleration: *mut V,
     density_rate: *mut f64,
     neighbours: *mut u32,
@@ -67,12 +67,27 @@ unsafe impl<V: Send> Send for SharedSums<V> {}
 unsafe impl<V: Sync> Sync for SharedSums<V> {}
 
 impl<V: Vector> SharedSums<V> {
+    /// The sums over the fluid particles' entries of a pass's output.
+    pub(crate) fn new(
+        acceleration: &mut [V],
+        density_rate: &mut [f64],
+        neighbours: &mut [u32],
+    ) -> Self {
+        assert!(acceleration.len() == density_rate.len() && density_rate.len() == neighbours.len());
+        Self {
+            acceleration: acceleration.as_mut_ptr(),
+            density_rate: density_rate.as_mut_ptr(),
+            neighbours: neighbours.as_mut_ptr(),
+            len: acceleration.len(),
+        }
+    }
+
     /// Adds to particle k's sums.
     ///
     /// # Safety
     /// No other thread reads or writes particle k's entries during the call.
     #[inline(always)]
-    unsafe fn add(&self, k: usize, acceleration: V, density_rate: f64, neighbours: u32) {
+    pub(crate) unsafe fn add(&self, k: usize, acceleration: V, density_rate: f64, neighbours: u32) {
         assert!(k < self.len, "half-stencil sweep wrote outside the fluid");
         // SAFETY: k is in bounds (checked) and the caller holds k exclusively.
         unsafe {
@@ -683,12 +698,7 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         acceleration.fill(V::ZERO);
         density_rate.fill(0.0);
         neighbours.fill(0);
-        let shared = SharedSums {
-            acceleration: acceleration.as_mut_ptr(),
-            density_rate: density_rate.as_mut_ptr(),
-            neighbours: neighbours.as_mut_ptr(),
-            len: nf,
-        };
+        let shared = SharedSums::new(acceleration, density_rate, neighbours);
         let mut pair_signal = 0.0f64;
         for phase in input.grid.half_sweep_phases() {
             let phase_signal = phase

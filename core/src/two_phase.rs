@@ -28,9 +28,12 @@
 //! fluid around it (the generalised walls of Adami et al. 2012) are consistent with two
 //! phases; the scene checks refuse the others.
 
-use crate::force::{FusedPass, PassInput, PassOutput, PassStats, MAX_CHUNK, MIN_CHUNK};
+use crate::force::{
+    FusedPass, PairTraversal, PassInput, PassOutput, PassStats, SharedSums, MAX_CHUNK, MIN_CHUNK,
+    SWEEP_MAX_BLOCKS,
+};
 use crate::kernel::Kernel;
-use crate::neighbours::ParticleSet;
+use crate::neighbours::{CellBlock, ParticleSet};
 use crate::pair_terms::{DiffusionTerm, ViscosityTerm};
 use crate::particles::AIR_BODY;
 use crate::vector::Vector;
@@ -49,8 +52,10 @@ pub struct TwoPhaseSpec {
 }
 
 /// The two-phase interaction pass: the single-phase pass's kernel and pair terms, evaluated
-/// in the volume form of Colagrossi & Landrini (2003) (see the module docs), by a gather over
-/// each fluid particle's neighbours.
+/// in the volume form of Colagrossi & Landrini (2003) (see the module docs). The fluid pairs
+/// are visited as the single-phase pass's traversal says: each pair once by the half-stencil
+/// sweep (the default), or by a gather over each fluid particle's neighbours; the wall
+/// neighbours are gathered.
 pub struct TwoPhasePass<K: Kernel, Vis, Diff> {
     /// The kernel, the viscosity, the wall friction and the water's density diffusion.
     water: FusedPass<K, Vis, Diff>,
@@ -63,12 +68,13 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
     /// The pass of `water`'s kernel and terms with the air's diffusion term.
     pub fn new(water: FusedPass<K, Vis, Diff>, air_diffusion: Diff, air: &TwoPhaseSpec) -> Self {
         let description = format!(
-            "two-phase (Colagrossi & Landrini 2003): air ρ0 = {} kg/m³, c0 = {:.4} m/s, background pressure {:.4e} Pa; kernel {:?}, h = {:.4e} m, pairs Gather",
+            "two-phase (Colagrossi & Landrini 2003): air ρ0 = {} kg/m³, c0 = {:.4} m/s, background pressure {:.4e} Pa; kernel {:?}, h = {:.4e} m, pairs {:?}",
             air.air_density,
             air.air_sound_speed,
             air.background_pressure,
             water.kernel.kernel,
-            water.kernel.h
+            water.kernel.h,
+            water.traversal
         );
         Self {
             water,
@@ -93,6 +99,42 @@ struct TwoPhaseSums<V: Vector> {
 }
 
 impl<V: Vector> TwoPhaseSums<V> {
+    /// Empty sums that start the count at `neighbours`.
+    fn new(neighbours: u32) -> Self {
+        Self {
+            pressure_force: V::ZERO,
+            viscous: V::ZERO,
+            divergence: 0.0,
+            diffusion: 0.0,
+            max_mu: 0.0,
+            neighbours,
+        }
+    }
+
+    /// dv_i/dt, dρ_i/dt and the statistics of fluid particle i from these sums, added to
+    /// the pair sweep's `acceleration` and `density_rate` for i (zero after a gather).
+    #[inline(always)]
+    fn finish(
+        self,
+        i: usize,
+        particle: &crate::force::PairContext<V>,
+        acceleration: V,
+        density_rate: f64,
+        input: &PassInput<V>,
+    ) -> (V, f64, PassStats) {
+        let rho_i = particle.density;
+        let acceleration = acceleration + self.viscous - self.pressure_force * (1.0 / rho_i)
+            + input.body_acceleration;
+        let density_rate = density_rate + rho_i * self.divergence + self.diffusion;
+        let stats = PassStats {
+            max_acceleration: acceleration.norm(),
+            max_signal_speed: particle.sound_speed + self.max_mu,
+            interactions: self.neighbours as u64,
+            min_neighbours: (i, self.neighbours),
+        };
+        (acceleration, density_rate, stats)
+    }
+
     /// The terms every neighbour adds, fluid or wall: continuity, the pressure force with
     /// `p_i + p_j = pressure_sum`, the neighbour count and |μ_ij|.
     #[inline(always)]
@@ -124,14 +166,7 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
             &water.diffusion
         };
         let r2_max = water.kernel.radius_squared;
-        let mut sums = TwoPhaseSums {
-            pressure_force: V::ZERO,
-            viscous: V::ZERO,
-            divergence: 0.0,
-            diffusion: 0.0,
-            max_mu: 0.0,
-            neighbours: 0,
-        };
+        let mut sums = TwoPhaseSums::new(0);
         input.grid.for_each_neighbour(
             x_i,
             input.position,
@@ -149,39 +184,170 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
                 }
             },
         );
-        if input.boundary_in_sums {
-            input.grid.for_each_neighbour(
-                x_i,
-                input.position,
-                r2_max,
-                ParticleSet::Boundary,
-                |j, offset, r2| {
-                    let pair = water.pair_data(input, &particle, j, offset, r2);
-                    // A wall never draws the fluid in (as in the single-phase pass).
-                    let own = if pair.relative_velocity.dot(offset) >= 0.0 {
-                        p_i
-                    } else {
-                        p_i.max(0.0)
-                    };
-                    sums.add_neighbour(&pair, own + input.pressure[j]);
-                    if input.wall_viscosity {
-                        sums.viscous +=
-                            water.wall_friction_acceleration(input, &particle, j, &pair);
-                    }
-                },
-            );
+        self.add_walls(i, &particle, input, &mut sums);
+        sums.finish(i, &particle, V::ZERO, 0.0, input)
+    }
+
+    /// Adds the wall neighbours of fluid particle i to its sums (when wall particles take
+    /// part in the sums).
+    #[inline(always)]
+    fn add_walls<V: Vector>(
+        &self,
+        i: usize,
+        particle: &crate::force::PairContext<V>,
+        input: &PassInput<V>,
+        sums: &mut TwoPhaseSums<V>,
+    ) where
+        Vis: ViscosityTerm<V>,
+    {
+        if !input.boundary_in_sums {
+            return;
         }
-        let rho_i = particle.density;
-        let acceleration =
-            sums.viscous - sums.pressure_force * (1.0 / rho_i) + input.body_acceleration;
-        let density_rate = rho_i * sums.divergence + sums.diffusion;
-        let stats = PassStats {
-            max_acceleration: acceleration.norm(),
-            max_signal_speed: particle.sound_speed + sums.max_mu,
-            interactions: sums.neighbours as u64,
-            min_neighbours: (i, sums.neighbours),
-        };
-        (acceleration, density_rate, stats)
+        let water = &self.water;
+        let p_i = input.pressure[i];
+        input.grid.for_each_neighbour(
+            input.position[i],
+            input.position,
+            water.kernel.radius_squared,
+            ParticleSet::Boundary,
+            |j, offset, r2| {
+                let pair = water.pair_data(input, particle, j, offset, r2);
+                // A wall never draws the fluid in (as in the single-phase pass).
+                let own = if pair.relative_velocity.dot(offset) >= 0.0 {
+                    p_i
+                } else {
+                    p_i.max(0.0)
+                };
+                sums.add_neighbour(&pair, own + input.pressure[j]);
+                if input.wall_viscosity {
+                    sums.viscous += water.wall_friction_acceleration(input, particle, j, &pair);
+                }
+            },
+        );
+    }
+
+    /// Sweeps one block of the half-stencil sweep: every fluid pair whose first particle
+    /// lies in the block, evaluated once, each particle's share added to its own entries:
+    /// dv/dt (the pressure force `V_i V_j (p_i + p_j) ∇_i W_ij` is −1/m_i of it for i and
+    /// +1/m_j for j; the viscous force `f_ij` gives m_j f_ij to i and −m_i f_ij to j), dρ/dt
+    /// (`ρ_i V_j v_ij·∇_i W_ij` and `ρ_j V_i v_ij·∇_i W_ij`, the same divergence seen from
+    /// both sides; the diffusion flux within a phase, +V_j to i and −V_i to j) and the
+    /// neighbour counts. Returns the largest signal speed of its pairs.
+    fn sweep_block<V: Vector>(
+        &self,
+        input: &PassInput<V>,
+        block: &CellBlock,
+        shared: &SharedSums<V>,
+    ) -> f64
+    where
+        Vis: ViscosityTerm<V>,
+        Diff: DiffusionTerm<V>,
+    {
+        let water = &self.water;
+        let r2_max = water.kernel.radius_squared;
+        let positions = input.position;
+        let mut max_signal = 0.0f64;
+        input.grid.for_each_half_stencil(block, |i, own, ahead| {
+            let x_i = positions[i];
+            let particle = water.context(i, input);
+            let air_i = input.body[i] == AIR_BODY;
+            let diffusion = if air_i {
+                &self.air_diffusion
+            } else {
+                &water.diffusion
+            };
+            let (p_i, rho_i, volume_i, mass_i) = (
+                input.pressure[i],
+                particle.density,
+                particle.volume,
+                input.mass[i],
+            );
+            let (mut acceleration_i, mut rate_i, mut count_i) = (V::ZERO, 0.0, 0u32);
+            for range in std::iter::once(own).chain(ahead.iter().cloned()) {
+                for j in range {
+                    let offset = x_i - positions[j];
+                    let r2 = offset.norm_squared();
+                    if r2 >= r2_max {
+                        continue;
+                    }
+                    let pair = water.pair_data(input, &particle, j, offset, r2);
+                    let rho_j = pair.density_j;
+                    let volume_j = pair.mass_j * pair.inverse_density_j;
+                    let pressure_gradient = pair.gradient * (p_i + input.pressure[j]);
+                    let divergence = pair.relative_velocity.dot(pair.gradient);
+                    let viscous = water.viscosity.pair_force(&pair);
+                    acceleration_i +=
+                        viscous * pair.mass_j - pressure_gradient * (volume_j / rho_i);
+                    rate_i += rho_i * volume_j * divergence;
+                    let acceleration_j = pressure_gradient * (volume_i / rho_j) - viscous * mass_i;
+                    let mut rate_j = rho_j * volume_i * divergence;
+                    if (input.body[j] == AIR_BODY) == air_i {
+                        let flux = diffusion.density_flux(&pair);
+                        rate_i += flux * (pair.mass_j * pair.inverse_density_j);
+                        rate_j -= flux * volume_i;
+                    }
+                    max_signal = max_signal
+                        .max(particle.sound_speed.max(pair.sound_speed_j) + pair.mu.abs());
+                    count_i += 1;
+                    // SAFETY: j lies in a cell ahead of i's, which only this block writes in
+                    // this phase (`CellGrid::half_sweep_phases`).
+                    unsafe { shared.add(j, acceleration_j, rate_j, 1) };
+                }
+            }
+            // SAFETY: i lies in the block, which only this task writes in this phase.
+            unsafe { shared.add(i, acceleration_i, rate_i, count_i) };
+        });
+        max_signal
+    }
+
+    /// The fluid particles' entries by the half-stencil sweep (fluid pairs) and a gather of
+    /// their wall neighbours.
+    fn evaluate_half_stencil<V: Vector>(
+        &self,
+        input: &PassInput<V>,
+        output: &mut PassOutput<V>,
+    ) -> PassStats
+    where
+        Vis: ViscosityTerm<V>,
+        Diff: DiffusionTerm<V>,
+    {
+        let nf = input.fluid_count;
+        let acceleration = &mut output.acceleration[..nf];
+        let density_rate = &mut output.density_rate[..nf];
+        let neighbours = &mut output.neighbours[..nf];
+        acceleration.fill(V::ZERO);
+        density_rate.fill(0.0);
+        neighbours.fill(0);
+        let shared = SharedSums::new(acceleration, density_rate, neighbours);
+        let mut pair_signal = 0.0f64;
+        for phase in input.grid.half_sweep_phases() {
+            let phase_signal = phase
+                .par_iter()
+                .with_max_len(SWEEP_MAX_BLOCKS)
+                .map(|block| self.sweep_block(input, block, &shared))
+                .reduce(|| 0.0, f64::max);
+            pair_signal = pair_signal.max(phase_signal);
+        }
+        let mut stats = acceleration
+            .par_iter_mut()
+            .zip(density_rate.par_iter_mut())
+            .zip(neighbours.par_iter_mut())
+            .enumerate()
+            .with_min_len(MIN_CHUNK)
+            .with_max_len(MAX_CHUNK)
+            .fold(PassStats::empty, |stats, (i, ((acc, rate), count))| {
+                let particle = self.water.context(i, input);
+                let mut sums = TwoPhaseSums::new(*count);
+                self.add_walls(i, &particle, input, &mut sums);
+                let (a, d, s) = sums.finish(i, &particle, *acc, *rate, input);
+                *acc = a;
+                *rate = d;
+                *count = s.min_neighbours.1;
+                stats.merge(s)
+            })
+            .reduce(PassStats::empty, PassStats::merge);
+        stats.max_signal_speed = stats.max_signal_speed.max(pair_signal);
+        stats
     }
 }
 
@@ -209,6 +375,11 @@ where
     }
 
     fn evaluate(&self, input: &PassInput<V>, output: &mut PassOutput<V>) -> PassStats {
+        if self.water.traversal == PairTraversal::HalfStencil {
+            let mut stats = self.evaluate_half_stencil(input, output);
+            stats.interactions += self.water.boundary_entries(input, output);
+            return stats;
+        }
         let nf = input.fluid_count;
         let mut stats = output.acceleration[..nf]
             .par_iter_mut()

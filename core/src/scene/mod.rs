@@ -279,13 +279,6 @@ impl Scene {
                 "a pair pass sees the air as water",
             );
         }
-        if self.run.pair_traversal == crate::force::PairTraversal::HalfStencil {
-            return refuse(
-                "run.pair_traversal",
-                "\"HalfStencil\"",
-                "the two-phase pass gathers (use \"Auto\" or \"Gather\")",
-            );
-        }
         let reference = crate::eos::EosReference {
             density: air.density,
             sound_speed: self.air_sound_speed(),

@@ -1,7 +1,8 @@
 //! The half-stencil sweep of the interaction pass (each fluid pair evaluated once, both
 //! particles given their share) against the gather (each pair evaluated from both sides):
 //! the same dv/dt, dρ/dt, neighbour counts and time-step quantities on a moving 2D dam break
-//! and a 3D dam break against a box, the blocks of one colour writing disjoint particles,
+//! and a 3D dam break against a box (and in the two-phase pass on the obstacle case with
+//! air), the blocks of one colour writing disjoint particles,
 //! every pair met exactly once, and bitwise the same results on 1 and 2 threads.
 
 use ressac_core::force::{ForceModel, PassOutput, PassStats};
@@ -53,6 +54,28 @@ fn dam_break_3d(traversal: &str) -> (Scene, Simulation<DVec3>) {
     let mut sim = s.build_3d().expect("the 3D scene builds");
     while sim.time < 0.1 {
         sim.advance(0.1).expect("the 3D scene runs");
+    }
+    (s, sim)
+}
+
+/// The obstacle case with air as particles (`obstacle_two_phase.toml`) at a/10, advanced
+/// to t = 0.1 s (the surge is running; air and water meet over the whole interface).
+fn two_phase_obstacle(traversal: &str) -> (Scene, Simulation<DVec2>) {
+    link_plugins();
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scenes/obstacle_two_phase.toml"
+    ))
+    .expect("the two-phase obstacle scene is shipped");
+    let overrides = [
+        "resolution.spacing=0.0146".to_string(),
+        format!("run.pair_traversal=\"{traversal}\""),
+    ];
+    let s = Scene::from_toml(&text, &overrides).expect("the scene parses");
+    let mut sim = s.build_2d().expect("the two-phase scene builds");
+    assert!(sim.system.particles.air_count() > 0);
+    while sim.time < 0.1 {
+        sim.advance(0.1).expect("the two-phase scene runs");
     }
     (s, sim)
 }
@@ -159,6 +182,16 @@ fn check_traversals<V: Vector>(gather_sim: &Simulation<V>, half_sim: &Simulation
 #[test]
 fn half_stencil_sweep_gives_the_gather_sums_in_2d_on_any_thread_count() {
     check_traversals(&dam_break_2d("Gather").1, &dam_break_2d("HalfStencil").1);
+}
+
+#[test]
+fn two_phase_half_stencil_sweep_gives_the_gather_sums_on_any_thread_count() {
+    // The two-phase pass's pair terms (volume-weighted pressure force and continuity,
+    // diffusion within a phase, viscosity across) in their two-sided form.
+    check_traversals(
+        &two_phase_obstacle("Gather").1,
+        &two_phase_obstacle("HalfStencil").1,
+    );
 }
 
 #[test]

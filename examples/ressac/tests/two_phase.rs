@@ -289,15 +289,6 @@ fn scenes_with_air_that_cannot_hold_two_phases_are_refused() {
             vec!["particle_shifting", "two-phase"],
         ),
         (
-            "the half-stencil sweep",
-            base.replacen(
-                "cfl = 0.5",
-                "cfl = 0.5\npair_traversal = \"HalfStencil\"",
-                1,
-            ),
-            vec!["run.pair_traversal", "two-phase"],
-        ),
-        (
             "an air law with a bad exponent",
             base.replacen("gamma = 1.4", "gamma = 0.5", 1),
             vec!["air.eos.gamma"],
