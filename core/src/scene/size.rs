@@ -26,12 +26,21 @@ const MEMORY_SHARE: f64 = 0.75;
 pub struct SizeEstimate {
     /// Water particles.
     pub fluid_particles: f64,
+    /// Air particles of a two-phase scene (`[air]`: the tank's free space), 0 otherwise.
+    pub air_particles: f64,
     /// Wall particles of the tank (all layers) and of the obstacles.
     pub wall_particles: f64,
     /// Cells of the neighbour grid.
     pub grid_cells: f64,
     /// Memory, bytes.
     pub bytes: f64,
+}
+
+impl SizeEstimate {
+    /// Every particle: water, air and walls.
+    pub fn particles(&self) -> f64 {
+        self.fluid_particles + self.air_particles + self.wall_particles
+    }
 }
 
 /// The box the neighbour grid covers and its cell size: the tank with its wall layers and a
@@ -82,7 +91,7 @@ impl Scene {
                 .map(|a| ((max[a] - min[a]) / dx).round().max(1.0))
                 .product()
         };
-        let fluid_particles = self.fluid.iter().map(|b| lattice(&b.min, &b.max)).sum();
+        let fluid_particles: f64 = self.fluid.iter().map(|b| lattice(&b.min, &b.max)).sum();
         // The tank's wall lattice: `layers` rows outside each face (none above an open top).
         let layers = self.wall_layers() as f64;
         let inner: Vec<f64> = self
@@ -103,6 +112,12 @@ impl Scene {
             .product();
         let obstacles: f64 = self.obstacles.iter().map(|b| lattice(&b.min, &b.max)).sum();
         let wall_particles = with_walls - inner.iter().product::<f64>() + obstacles;
+        // The air fills the closed tank's lattice outside the water and the obstacles.
+        let air_particles = if self.air.is_some() {
+            (inner.iter().product::<f64>() - fluid_particles - obstacles).max(0.0)
+        } else {
+            0.0
+        };
         let support = self.kernel.support_dyn() * self.smoothing_length();
         let grid = self.grid_box(support);
         let grid_cells = (0..d)
@@ -114,9 +129,10 @@ impl Scene {
             .product::<f64>();
         SizeEstimate {
             fluid_particles,
+            air_particles,
             wall_particles,
             grid_cells,
-            bytes: (fluid_particles + wall_particles) * BYTES_PER_PARTICLE
+            bytes: (fluid_particles + air_particles + wall_particles) * BYTES_PER_PARTICLE
                 + grid_cells * BYTES_PER_CELL,
         }
     }
@@ -125,7 +141,7 @@ impl Scene {
     /// more memory than three quarters of what the machine has available.
     pub(crate) fn validate_size(&self) -> Result<(), SceneError> {
         let size = self.size_estimate();
-        let particles = size.fluid_particles + size.wall_particles;
+        let particles = size.particles();
         if particles > MAX_PARTICLES {
             return Err(SceneError::invalid(
                 "resolution.spacing",

@@ -48,12 +48,17 @@ pub fn check_text(text: &str, overrides: &[String]) -> Result<String, CliError> 
 fn sph_estimate(scene: &Scene, report: &mut String) {
     let size = scene.size_estimate();
     let rounded = |x: f64| significant_digits(x, 3);
+    let air = if size.air_particles > 0.0 {
+        format!(" + {} air", rounded(size.air_particles))
+    } else {
+        String::new()
+    };
     let _ = writeln!(
         report,
-        "# particles: {} fluid + {} wall = {}\n# neighbour grid: {} cells\n# memory: about {} MB",
+        "# particles: {} fluid{air} + {} wall = {}\n# neighbour grid: {} cells\n# memory: about {} MB",
         rounded(size.fluid_particles),
         rounded(size.wall_particles),
-        rounded(size.fluid_particles + size.wall_particles),
+        rounded(size.particles()),
         rounded(size.grid_cells),
         rounded(size.bytes / 1e6),
     );
@@ -65,7 +70,7 @@ fn sph_estimate(scene: &Scene, report: &mut String) {
         rounded(dt),
         rounded(steps),
         scene.run.end_time,
-        rounded(steps * (size.fluid_particles + size.wall_particles)),
+        rounded(steps * size.particles()),
     );
 }
 
@@ -81,8 +86,16 @@ fn initial_time_step(scene: &Scene) -> (f64, &'static str) {
         .viscosity
         .time_step_viscosity(scene.physics.kinematic_viscosity);
     let g = scene.gravity_magnitude();
+    let air_faster = scene.air.is_some() && scene.air_sound_speed() > scene.sound_speed();
     let candidates = [
-        (h / scene.sound_speed(), "CFL: cfl · h / c0 at rest"),
+        if air_faster {
+            (
+                h / scene.air_sound_speed(),
+                "CFL: cfl · h / c0 of the air at rest",
+            )
+        } else {
+            (h / scene.sound_speed(), "CFL: cfl · h / c0 at rest")
+        },
         (
             if g > 0.0 {
                 (h / g).sqrt()

@@ -512,7 +512,7 @@ fn accepted_size(text: &str) -> Option<(f64, Option<SizeEstimate>)> {
         return Some((nx * ny, None));
     }
     let size = Scene::from_toml(text, &[]).ok()?.size_estimate();
-    Some((size.fluid_particles + size.wall_particles, Some(size)))
+    Some((size.particles(), Some(size)))
 }
 
 /// Runs a campaign. `progress(done, total)` is called after each case.

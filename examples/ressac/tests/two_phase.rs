@@ -172,6 +172,8 @@ fn air_over_water_stays_at_rest() {
     let (scene, mut sim) = build(&air_over_water(width, height, depth, dx, 2.0), &[]);
     let air_count = sim.system.particles.air_count();
     assert_eq!(air_count, 12 * 10, "the air fills the tank above the water");
+    // `ressac check` counts them from the geometry before the run.
+    assert_eq!(scene.size_estimate().air_particles, air_count as f64);
     let masses = phase_masses(&sim);
     let reference_speed = (G * depth).sqrt();
     let mut t = 0.0;
