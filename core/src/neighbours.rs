@@ -49,15 +49,40 @@ pub enum ParticleSet {
 
 impl CellGrid {
     /// A grid covering the box `[lower, upper]` with cells of at least `cell_size`.
+    ///
+    /// # Panics
+    /// When `cell_size` is not a positive number, the box is not finite with `lower ≤ upper`,
+    /// or the cells would number more than 2³² (the cell starts are `u32`). A scene never
+    /// gets here with such values: its checks refuse them first (`resolution.spacing`, the
+    /// tank, the memory estimate).
     pub fn new<V: Vector>(lower: V, upper: V, cell_size: f64) -> Self {
+        assert!(
+            cell_size.is_finite() && cell_size > 0.0,
+            "CellGrid::new: cell size {cell_size} is not a positive number"
+        );
         let mut origin = [0.0; 3];
         let mut dims = [1usize; 3];
         for axis in 0..V::DIM {
             origin[axis] = lower.component(axis);
             let extent = upper.component(axis) - lower.component(axis);
-            dims[axis] = ((extent / cell_size).ceil() as usize).max(1);
+            assert!(
+                extent.is_finite() && extent >= 0.0,
+                "CellGrid::new: axis {axis} spans {} to {}, not a finite box",
+                lower.component(axis),
+                upper.component(axis)
+            );
+            let count = (extent / cell_size).ceil();
+            assert!(
+                count < u32::MAX as f64,
+                "CellGrid::new: {count} cells along axis {axis} (extent {extent} m, cells of {cell_size} m)"
+            );
+            dims[axis] = (count as usize).max(1);
         }
-        let cells = dims.iter().product::<usize>();
+        let cells = dims
+            .iter()
+            .try_fold(1usize, |n, &d| n.checked_mul(d))
+            .filter(|&n| n < u32::MAX as usize)
+            .unwrap_or_else(|| panic!("CellGrid::new: {dims:?} cells, more than 2^32"));
         Self {
             origin,
             cell_size,
@@ -514,7 +539,26 @@ pub fn cell_list_pairs<V: Vector>(points: &[V], radius: f64) -> Vec<(usize, usiz
 
 #[cfg(test)]
 mod tests {
-    use super::floor_to_i64;
+    use super::{floor_to_i64, CellGrid};
+    use glam::DVec2;
+
+    #[test]
+    #[should_panic(expected = "more than 2^32")]
+    fn a_grid_of_more_cells_than_its_starts_can_count_is_refused() {
+        CellGrid::new(DVec2::ZERO, DVec2::splat(1.0), 1e-5);
+    }
+
+    #[test]
+    #[should_panic(expected = "not a positive number")]
+    fn a_grid_with_a_zero_cell_size_is_refused() {
+        CellGrid::new(DVec2::ZERO, DVec2::splat(1.0), 0.0);
+    }
+
+    #[test]
+    fn a_small_grid_has_the_cells_it_covers() {
+        let grid = CellGrid::new(DVec2::ZERO, DVec2::new(1.0, 0.5), 0.1);
+        assert_eq!(grid.cell_count(), 10 * 5);
+    }
 
     #[test]
     fn floor_to_i64_is_floor() {

@@ -325,24 +325,14 @@ impl<V: Vector> OdeSystem for SphSystem<V> {
             }
             stats
         };
+        let wall_start = Instant::now();
+        self.interaction_time += wall_start - interaction_start;
+        self.wall
+            .add_forces(&self.wall_forces(&kernel), &mut acceleration[..]);
         let p = &mut self.particles;
         p.acceleration = acceleration;
         p.density_rate = density_rate;
         p.neighbours = neighbours;
-        let wall_start = Instant::now();
-        self.interaction_time += wall_start - interaction_start;
-        let forces = WallForces {
-            grid: &self.grid,
-            fluid_count: p.fluid_count,
-            position: &p.position,
-            velocity: &p.velocity,
-            mass: &p.mass,
-            spacing: self.parameters.physical.spacing,
-            sound_speed: self.parameters.physical.sound_speed,
-            kernel: &kernel,
-            support_radius: force.support_radius(),
-        };
-        self.wall.add_forces(&forces, &mut p.acceleration[..]);
         self.boundary_time += wall_start.elapsed();
         self.last_stats = stats;
         self.interactions += stats.interactions;
@@ -358,8 +348,14 @@ impl<V: Vector> SphSystem<V> {
     pub fn wall_potential_energy(&self) -> f64 {
         let force = &*self.force;
         let kernel = |r: f64| force.kernel_value(r);
+        self.wall.potential_energy(&self.wall_forces(&kernel))
+    }
+
+    /// What the wall model's forces read: the particles at their current positions, over
+    /// the neighbour grid of the last sort, with the kernel `kernel`.
+    fn wall_forces<'a>(&'a self, kernel: &'a (dyn Fn(f64) -> f64 + Sync)) -> WallForces<'a, V> {
         let p = &self.particles;
-        let forces = WallForces {
+        WallForces {
             grid: &self.grid,
             fluid_count: p.fluid_count,
             position: &p.position,
@@ -367,10 +363,9 @@ impl<V: Vector> SphSystem<V> {
             mass: &p.mass,
             spacing: self.parameters.physical.spacing,
             sound_speed: self.parameters.physical.sound_speed,
-            kernel: &kernel,
-            support_radius: force.support_radius(),
-        };
-        self.wall.potential_energy(&forces)
+            kernel,
+            support_radius: self.force.support_radius(),
+        }
     }
 }
 
