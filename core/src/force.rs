@@ -98,6 +98,54 @@ impl<V: Vector> SharedSums<V> {
     }
 }
 
+/// The frame of a half-stencil pass over the fluid particles' entries of `output`: zeroes
+/// them, runs `sweep_block` on every block of each colour in parallel (each adds its pairs'
+/// shares through the [`SharedSums`] and returns their largest signal speed), then gives
+/// each fluid particle's sweep result (dv/dt, dρ/dt, neighbour count) to `finish`, which
+/// adds the rest (its wall neighbours, the body force) and returns the particle's entries
+/// and statistics. The statistics' signal speed includes the pairs'.
+pub(crate) fn half_stencil_pass<V: Vector>(
+    input: &PassInput<V>,
+    output: &mut PassOutput<V>,
+    sweep_block: impl Fn(&CellBlock, &SharedSums<V>) -> f64 + Sync,
+    finish: impl Fn(usize, (V, f64, u32)) -> (V, f64, PassStats) + Sync,
+) -> PassStats {
+    let nf = input.fluid_count;
+    let acceleration = &mut output.acceleration[..nf];
+    let density_rate = &mut output.density_rate[..nf];
+    let neighbours = &mut output.neighbours[..nf];
+    acceleration.fill(V::ZERO);
+    density_rate.fill(0.0);
+    neighbours.fill(0);
+    let shared = SharedSums::new(acceleration, density_rate, neighbours);
+    let mut pair_signal = 0.0f64;
+    for phase in input.grid.half_sweep_phases() {
+        let phase_signal = phase
+            .par_iter()
+            .with_max_len(SWEEP_MAX_BLOCKS)
+            .map(|block| sweep_block(block, &shared))
+            .reduce(|| 0.0, f64::max);
+        pair_signal = pair_signal.max(phase_signal);
+    }
+    let mut stats = acceleration
+        .par_iter_mut()
+        .zip(density_rate.par_iter_mut())
+        .zip(neighbours.par_iter_mut())
+        .enumerate()
+        .with_min_len(MIN_CHUNK)
+        .with_max_len(MAX_CHUNK)
+        .fold(PassStats::empty, |stats, (i, ((acc, rate), count))| {
+            let (a, d, s) = finish(i, (*acc, *rate, *count));
+            *acc = a;
+            *rate = d;
+            *count = s.min_neighbours.1;
+            stats.merge(s)
+        })
+        .reduce(PassStats::empty, PassStats::merge);
+    stats.max_signal_speed = stats.max_signal_speed.max(pair_signal);
+    stats
+}
+
 /// What the interaction pass reads.
 pub struct PassInput<'a, V: Vector> {
     /// The neighbour grid (particles sorted by cell).
@@ -691,40 +739,12 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         Vis: ViscosityTerm<V>,
         Diff: DiffusionTerm<V>,
     {
-        let nf = input.fluid_count;
-        let acceleration = &mut output.acceleration[..nf];
-        let density_rate = &mut output.density_rate[..nf];
-        let neighbours = &mut output.neighbours[..nf];
-        acceleration.fill(V::ZERO);
-        density_rate.fill(0.0);
-        neighbours.fill(0);
-        let shared = SharedSums::new(acceleration, density_rate, neighbours);
-        let mut pair_signal = 0.0f64;
-        for phase in input.grid.half_sweep_phases() {
-            let phase_signal = phase
-                .par_iter()
-                .with_max_len(SWEEP_MAX_BLOCKS)
-                .map(|block| self.sweep_block(input, block, &shared))
-                .reduce(|| 0.0, f64::max);
-            pair_signal = pair_signal.max(phase_signal);
-        }
-        let mut stats = acceleration
-            .par_iter_mut()
-            .zip(density_rate.par_iter_mut())
-            .zip(neighbours.par_iter_mut())
-            .enumerate()
-            .with_min_len(MIN_CHUNK)
-            .with_max_len(MAX_CHUNK)
-            .fold(PassStats::empty, |stats, (i, ((acc, rate), count))| {
-                let (a, d, s) = self.fluid_particle(i, input, Some((*acc, *rate, *count)));
-                *acc = a;
-                *rate = d;
-                *count = s.min_neighbours.1;
-                stats.merge(s)
-            })
-            .reduce(PassStats::empty, PassStats::merge);
-        stats.max_signal_speed = stats.max_signal_speed.max(pair_signal);
-        stats
+        half_stencil_pass(
+            input,
+            output,
+            |block, shared| self.sweep_block(input, block, shared),
+            |i, sweep| self.fluid_particle(i, input, Some(sweep)),
+        )
     }
 
     /// Continuity for a boundary particle whose density evolves (dynamic boundaries): the

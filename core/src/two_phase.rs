@@ -29,8 +29,8 @@
 //! phases; the scene checks refuse the others.
 
 use crate::force::{
-    FusedPass, PairTraversal, PassInput, PassOutput, PassStats, SharedSums, MAX_CHUNK, MIN_CHUNK,
-    SWEEP_MAX_BLOCKS,
+    half_stencil_pass, FusedPass, PairTraversal, PassInput, PassOutput, PassStats, SharedSums,
+    MAX_CHUNK, MIN_CHUNK,
 };
 use crate::kernel::Kernel;
 use crate::neighbours::{CellBlock, ParticleSet};
@@ -311,43 +311,17 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         Vis: ViscosityTerm<V>,
         Diff: DiffusionTerm<V>,
     {
-        let nf = input.fluid_count;
-        let acceleration = &mut output.acceleration[..nf];
-        let density_rate = &mut output.density_rate[..nf];
-        let neighbours = &mut output.neighbours[..nf];
-        acceleration.fill(V::ZERO);
-        density_rate.fill(0.0);
-        neighbours.fill(0);
-        let shared = SharedSums::new(acceleration, density_rate, neighbours);
-        let mut pair_signal = 0.0f64;
-        for phase in input.grid.half_sweep_phases() {
-            let phase_signal = phase
-                .par_iter()
-                .with_max_len(SWEEP_MAX_BLOCKS)
-                .map(|block| self.sweep_block(input, block, &shared))
-                .reduce(|| 0.0, f64::max);
-            pair_signal = pair_signal.max(phase_signal);
-        }
-        let mut stats = acceleration
-            .par_iter_mut()
-            .zip(density_rate.par_iter_mut())
-            .zip(neighbours.par_iter_mut())
-            .enumerate()
-            .with_min_len(MIN_CHUNK)
-            .with_max_len(MAX_CHUNK)
-            .fold(PassStats::empty, |stats, (i, ((acc, rate), count))| {
+        half_stencil_pass(
+            input,
+            output,
+            |block, shared| self.sweep_block(input, block, shared),
+            |i, (acceleration, density_rate, count)| {
                 let particle = self.water.context(i, input);
-                let mut sums = TwoPhaseSums::new(*count);
+                let mut sums = TwoPhaseSums::new(count);
                 self.add_walls(i, &particle, input, &mut sums);
-                let (a, d, s) = sums.finish(i, &particle, *acc, *rate, input);
-                *acc = a;
-                *rate = d;
-                *count = s.min_neighbours.1;
-                stats.merge(s)
-            })
-            .reduce(PassStats::empty, PassStats::merge);
-        stats.max_signal_speed = stats.max_signal_speed.max(pair_signal);
-        stats
+                sums.finish(i, &particle, acceleration, density_rate, input)
+            },
+        )
     }
 }
 
