@@ -148,6 +148,17 @@ impl<V: Vector> TwoPhaseSums<V> {
 }
 
 impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
+    /// The density-diffusion term of the air (`air`) or of the water: each phase diffuses
+    /// with its own ρ0 and c0.
+    #[inline(always)]
+    fn diffusion_of(&self, air: bool) -> &Diff {
+        if air {
+            &self.air_diffusion
+        } else {
+            &self.water.diffusion
+        }
+    }
+
     /// dv_i/dt, dρ_i/dt and the statistics of fluid particle i.
     #[inline(always)]
     fn fluid_particle<V: Vector>(&self, i: usize, input: &PassInput<V>) -> (V, f64, PassStats)
@@ -160,11 +171,7 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         let particle = water.context(i, input);
         let air_i = input.body[i] == AIR_BODY;
         let p_i = input.pressure[i];
-        let diffusion = if air_i {
-            &self.air_diffusion
-        } else {
-            &water.diffusion
-        };
+        let diffusion = self.diffusion_of(air_i);
         let r2_max = water.kernel.radius_squared;
         let mut sums = TwoPhaseSums::new(0);
         input.grid.for_each_neighbour(
@@ -251,11 +258,7 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
             let x_i = positions[i];
             let particle = water.context(i, input);
             let air_i = input.body[i] == AIR_BODY;
-            let diffusion = if air_i {
-                &self.air_diffusion
-            } else {
-                &water.diffusion
-            };
+            let diffusion = self.diffusion_of(air_i);
             let (p_i, rho_i, volume_i, mass_i) = (
                 input.pressure[i],
                 particle.density,
@@ -283,7 +286,7 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
                     let mut rate_j = rho_j * volume_i * divergence;
                     if (input.body[j] == AIR_BODY) == air_i {
                         let flux = diffusion.density_flux(&pair);
-                        rate_i += flux * (pair.mass_j * pair.inverse_density_j);
+                        rate_i += flux * volume_j;
                         rate_j -= flux * volume_i;
                     }
                     max_signal = max_signal

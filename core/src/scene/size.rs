@@ -111,10 +111,11 @@ impl Scene {
             })
             .product();
         let obstacles: f64 = self.obstacles.iter().map(|b| lattice(&b.min, &b.max)).sum();
-        let wall_particles = with_walls - inner.iter().product::<f64>() + obstacles;
+        let tank_lattice: f64 = inner.iter().product();
+        let wall_particles = with_walls - tank_lattice + obstacles;
         // The air fills the closed tank's lattice outside the water and the obstacles.
         let air_particles = if self.air.is_some() {
-            (inner.iter().product::<f64>() - fluid_particles - obstacles).max(0.0)
+            (tank_lattice - fluid_particles - obstacles).max(0.0)
         } else {
             0.0
         };

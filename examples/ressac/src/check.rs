@@ -86,7 +86,8 @@ fn initial_time_step(scene: &Scene) -> (f64, &'static str) {
         .viscosity
         .time_step_viscosity(scene.physics.kinematic_viscosity);
     let g = scene.gravity_magnitude();
-    let air_faster = scene.air.is_some() && scene.air_sound_speed() > scene.sound_speed();
+    // The air's sound speed is the water's in a single-phase scene.
+    let air_faster = scene.air_sound_speed() > scene.sound_speed();
     let candidates = [
         if air_faster {
             (
