@@ -23,10 +23,11 @@
 //! [`ForceSpec::build`] turns a run-time choice into one concrete loop.
 
 use crate::kernel::{Kernel, KernelEval};
+use crate::lanes::{F64s, VLanes, LANES};
 use crate::neighbours::{CellBlock, CellGrid, ParticleSet};
 use crate::pair_terms::{
     ArtificialViscosity, DensityDiffusion, DiffusionChoice, DiffusionTerm, LaminarViscosity,
-    NoDiffusion, NoViscosity, PairData, ViscosityChoice, ViscosityTerm, WallFriction,
+    NoDiffusion, NoViscosity, PairData, PairLanes, ViscosityChoice, ViscosityTerm, WallFriction,
 };
 use crate::vector::Vector;
 use rayon::prelude::*;
@@ -671,6 +672,89 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         unsafe { shared.add(j, force * -mass_i, mass_i * divergence - flux * i.volume, 1) };
     }
 
+    /// [`FusedPass::add_symmetric_pair`] for the pairs (i, j_k) of a batch ([`crate::lanes`]):
+    /// the same terms evaluated lane by lane in the same order, then i's shares added to
+    /// `sums` and j's to `shared` in the order of the batch, so the sums get the bits of the
+    /// pairs one by one.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn add_symmetric_pairs_lanes<V: Vector>(
+        &self,
+        input: &PassInput<V>,
+        i: &PairContext<V>,
+        x_i: V,
+        mass_i: f64,
+        sums: &mut Sums<V>,
+        shared: &SharedSums<V>,
+        js: [usize; LANES],
+    ) where
+        Vis: ViscosityTerm<V>,
+        Diff: DiffusionTerm<V>,
+    {
+        // One bounds check for the batch instead of one per lane and field: a check is a
+        // branch, and the vectoriser works only on code without branches.
+        let last = js[0].max(js[1]).max(js[2]).max(js[3]);
+        let n = input.position.len();
+        assert!(
+            last < n
+                && input.velocity.len() == n
+                && input.density.len() == n
+                && input.mass.len() == n
+                && input.sound_speed.len() == n
+                && input.pressure_term.len() == n,
+            "pair batch outside the particles"
+        );
+        // SAFETY: every index of `js` is below the length of every field (checked above).
+        let gather = |field: &[f64]| F64s::from_fn(|k| unsafe { *field.get_unchecked(js[k]) });
+        // SAFETY: as for `gather`.
+        let gather_vectors =
+            |field: &[V]| VLanes::from_vectors(|k| unsafe { *field.get_unchecked(js[k]) });
+        let offset = VLanes::splat(x_i).minus(gather_vectors(input.position));
+        let r2 = offset.dot(offset);
+        let gradient = offset.scale(self.kernel.gradient_factor_lanes(r2.sqrt()));
+        let relative_velocity = VLanes::splat(i.velocity).minus(gather_vectors(input.velocity));
+        let rho_j = gather(input.density);
+        let inverse_softened = 1.0 / (r2 + i.softening_squared);
+        let density_sum = i.density + rho_j;
+        let reciprocal = 1.0 / (rho_j * density_sum);
+        let mass_j = gather(input.mass);
+        let pairs = PairLanes {
+            offset,
+            distance_squared: r2,
+            inverse_softened_distance_squared: inverse_softened,
+            gradient,
+            relative_velocity,
+            density_i: i.density,
+            density_j: rho_j,
+            mass_j,
+            inverse_density_j: density_sum * reciprocal,
+            inverse_density_sum: rho_j * reciprocal,
+            sound_speed_i: i.sound_speed,
+            sound_speed_j: gather(input.sound_speed),
+            smoothing_length: i.smoothing_length,
+            mu: i.smoothing_length * relative_velocity.dot(offset) * inverse_softened,
+        };
+        let signal = F64s::splat(i.sound_speed).max(pairs.sound_speed_j) + pairs.mu.abs();
+        let divergence = relative_velocity.dot(gradient);
+        let pressure_j = gather(input.pressure_term);
+        let force = gradient
+            .scale(-(i.pressure_term + pressure_j))
+            .plus(self.viscosity.pair_force_lanes(&pairs));
+        let flux = self.diffusion.density_flux_lanes(&pairs);
+        let acceleration_i = force.scale(mass_j);
+        let density_rate_i = mass_j * divergence + flux * (mass_j * pairs.inverse_density_j);
+        let acceleration_j = force.scale(F64s::splat(-mass_i));
+        let density_rate_j = mass_i * divergence - flux * i.volume;
+        for (k, &j) in js.iter().enumerate() {
+            sums.max_mu = sums.max_mu.max(signal.lane(k));
+            sums.neighbours += 1;
+            sums.acceleration += acceleration_i.lane(k);
+            sums.density_rate += density_rate_i.lane(k);
+            // SAFETY: as in `add_symmetric_pair`.
+            unsafe { shared.add(j, acceleration_j.lane(k), density_rate_j.lane(k), 1) };
+        }
+    }
+
     /// Sweeps one block of the half-stencil sweep: every pair whose first particle lies in
     /// the block. Returns the largest signal speed of its pairs.
     fn sweep_block<V: Vector>(
@@ -683,49 +767,89 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         Vis: ViscosityTerm<V>,
         Diff: DiffusionTerm<V>,
     {
-        let r2_max = self.kernel.radius_squared;
-        let positions = input.position;
         let mut max_signal = 0.0f64;
         input.grid.for_each_half_stencil(block, |i, own, ahead| {
-            let x_i = positions[i];
-            let particle = self.context(i, input);
-            let mass_i = input.mass[i];
-            let mut sums = Sums {
-                acceleration: V::ZERO,
-                density_rate: 0.0,
-                max_mu: 0.0,
-                neighbours: 0,
-            };
-            // The candidates inside the support are first compacted into a batch without a
-            // branch (about a third of the candidates are rejected, in no predictable
-            // order: a branch per candidate mispredicted often), then evaluated.
-            let mut batch = [0u32; PAIR_BATCH];
-            let mut count = 0usize;
-            let flush = |batch: &[u32], sums: &mut Sums<V>| {
-                for &j in batch {
-                    let j = j as usize;
-                    let offset = x_i - positions[j];
-                    let r2 = offset.norm_squared();
-                    self.add_symmetric_pair(input, &particle, mass_i, sums, shared, j, offset, r2);
-                }
-            };
-            for range in std::iter::once(own).chain(ahead.iter().cloned()) {
-                for j in range {
-                    let r2 = (x_i - positions[j]).norm_squared();
-                    batch[count] = j as u32;
-                    count += usize::from(r2 < r2_max);
-                    if count == PAIR_BATCH {
-                        flush(&batch, &mut sums);
-                        count = 0;
-                    }
-                }
-            }
-            flush(&batch[..count], &mut sums);
-            max_signal = max_signal.max(sums.max_mu);
-            // SAFETY: i lies in the block, which only this task writes in this phase.
-            unsafe { shared.add(i, sums.acceleration, sums.density_rate, sums.neighbours) };
+            max_signal = max_signal.max(self.sweep_particle(input, shared, i, own, ahead));
         });
         max_signal
+    }
+
+    /// The pairs of fluid particle i in the half-stencil sweep: with the rest of its own
+    /// cell (`own`) and the cells ahead. Adds i's sums and its partners' shares; returns
+    /// the largest signal speed of its pairs.
+    #[inline(always)]
+    fn sweep_particle<V: Vector>(
+        &self,
+        input: &PassInput<V>,
+        shared: &SharedSums<V>,
+        i: usize,
+        own: std::ops::Range<usize>,
+        ahead: &[std::ops::Range<usize>],
+    ) -> f64
+    where
+        Vis: ViscosityTerm<V>,
+        Diff: DiffusionTerm<V>,
+    {
+        let r2_max = self.kernel.radius_squared;
+        let positions = input.position;
+        let x_i = positions[i];
+        let particle = self.context(i, input);
+        let mut sums = Sums {
+            acceleration: V::ZERO,
+            density_rate: 0.0,
+            max_mu: 0.0,
+            neighbours: 0,
+        };
+        // The candidates inside the support are first compacted into a batch without a
+        // branch (about a third of the candidates are rejected, in no predictable order: a
+        // branch per candidate mispredicted often), then evaluated.
+        let mut batch = [0u32; PAIR_BATCH];
+        let mut count = 0usize;
+        for range in std::iter::once(own).chain(ahead.iter().cloned()) {
+            for j in range {
+                let r2 = (x_i - positions[j]).norm_squared();
+                batch[count] = j as u32;
+                count += usize::from(r2 < r2_max);
+                if count == PAIR_BATCH {
+                    self.evaluate_batch(input, shared, &particle, x_i, &batch, &mut sums);
+                    count = 0;
+                }
+            }
+        }
+        self.evaluate_batch(input, shared, &particle, x_i, &batch[..count], &mut sums);
+        // SAFETY: i lies in the block, which only this task writes in this phase.
+        unsafe { shared.add(i, sums.acceleration, sums.density_rate, sums.neighbours) };
+        sums.max_mu
+    }
+
+    /// Evaluates the pairs (i, j) of a batch of candidates inside the support: LANES pairs
+    /// at a time, the rest one by one (the same arithmetic in the same order, so the same
+    /// bits either way).
+    #[inline(always)]
+    fn evaluate_batch<V: Vector>(
+        &self,
+        input: &PassInput<V>,
+        shared: &SharedSums<V>,
+        particle: &PairContext<V>,
+        x_i: V,
+        batch: &[u32],
+        sums: &mut Sums<V>,
+    ) where
+        Vis: ViscosityTerm<V>,
+        Diff: DiffusionTerm<V>,
+    {
+        let mass_i = input.mass[particle.index];
+        let mut groups = batch.chunks_exact(LANES);
+        for group in &mut groups {
+            let js: [usize; LANES] = std::array::from_fn(|k| group[k] as usize);
+            self.add_symmetric_pairs_lanes(input, particle, x_i, mass_i, sums, shared, js);
+        }
+        for &j in groups.remainder() {
+            let j = j as usize;
+            let offset = x_i - input.position[j];
+            let r2 = offset.norm_squared();
+            self.add_symmetric_pair(input, particle, mass_i, sums, shared, j, offset, r2);
+        }
     }
 
     /// The fluid particles' sums by the half-stencil sweep (fluid pairs) and a gather of

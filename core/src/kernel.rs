@@ -6,6 +6,7 @@
 //! dimensionless shape and `σ_d` the normalisation that makes `∫ W dV = 1` in `d` dimensions.
 //! Its gradient is `∇_i W_ij = σ_d / h^(d+1) · f'(q) · (x_i − x_j) / r`.
 
+use crate::lanes::F64s;
 use std::fmt::Debug;
 
 /// A smoothing kernel shape. Implementations are small `Copy` values: the pair loop is
@@ -23,6 +24,13 @@ pub trait Kernel: Copy + Send + Sync + Debug + 'static {
     #[inline(always)]
     fn shape_derivative_over_q(&self, q: f64) -> f64 {
         self.shape_derivative(q) / q
+    }
+    /// [`Kernel::shape_derivative_over_q`] of a batch of pairs ([`crate::lanes`]). The default
+    /// evaluates it lane by lane; a kernel without branches inside its support can override
+    /// it with lane arithmetic that the compiler vectorises (it must give the same bits).
+    #[inline(always)]
+    fn shape_derivative_over_q_lanes(&self, q: F64s) -> F64s {
+        F64s::from_fn(|k| self.shape_derivative_over_q(q.lane(k)))
     }
     /// Normalisation `σ_d` for `dim` = 1, 2 or 3 dimensions.
     fn normalisation(&self, dim: usize) -> f64;
@@ -75,6 +83,14 @@ impl<K: Kernel> KernelEval<K> {
             return 0.0;
         }
         self.gradient_over_q_scale * self.kernel.shape_derivative_over_q(r * self.inv_h)
+    }
+
+    /// [`KernelEval::gradient_factor`] of a batch of pairs.
+    #[inline(always)]
+    pub fn gradient_factor_lanes(&self, r: F64s) -> F64s {
+        let factor =
+            self.gradient_over_q_scale * self.kernel.shape_derivative_over_q_lanes(r * self.inv_h);
+        r.gt(F64s::splat(0.0)).select(factor, F64s::splat(0.0))
     }
 }
 

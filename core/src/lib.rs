@@ -28,6 +28,7 @@ pub mod gauges;
 pub mod guide;
 pub mod integrator;
 pub mod kernel;
+pub mod lanes;
 pub mod motion;
 pub mod neighbours;
 pub mod output;

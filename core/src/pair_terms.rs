@@ -6,6 +6,7 @@
 //! [`DiffusionChoice`]. Physics that does not fit these two slots (surface tension, a user's
 //! own viscosity law) is an [`crate::force::ExtraPairPass`] plugin.
 
+use crate::lanes::{F64s, VLanes};
 use crate::vector::Vector;
 use serde::{Deserialize, Serialize};
 
@@ -43,6 +44,62 @@ pub struct PairData<V: Vector> {
     pub mu: f64,
 }
 
+/// [`PairData`] of a batch of pairs (i, j_k) sharing particle i ([`crate::lanes`]).
+#[derive(Clone, Copy, Debug)]
+pub struct PairLanes<V: Vector> {
+    /// x_i − x_j.
+    pub offset: VLanes<V>,
+    /// |x_i − x_j|².
+    pub distance_squared: F64s,
+    /// 1 / (|x_i − x_j|² + η²).
+    pub inverse_softened_distance_squared: F64s,
+    /// ∇_i W_ij.
+    pub gradient: VLanes<V>,
+    /// v_i − v_j.
+    pub relative_velocity: VLanes<V>,
+    /// ρ_i.
+    pub density_i: f64,
+    /// ρ_j.
+    pub density_j: F64s,
+    /// m_j.
+    pub mass_j: F64s,
+    /// 1/ρ_j.
+    pub inverse_density_j: F64s,
+    /// 1/(ρ_i + ρ_j).
+    pub inverse_density_sum: F64s,
+    /// c_i.
+    pub sound_speed_i: f64,
+    /// c_j.
+    pub sound_speed_j: F64s,
+    /// h.
+    pub smoothing_length: f64,
+    /// μ_ij.
+    pub mu: F64s,
+}
+
+impl<V: Vector> PairLanes<V> {
+    /// The pair of lane k.
+    #[inline(always)]
+    pub fn lane(&self, k: usize) -> PairData<V> {
+        PairData {
+            offset: self.offset.lane(k),
+            distance_squared: self.distance_squared.lane(k),
+            inverse_softened_distance_squared: self.inverse_softened_distance_squared.lane(k),
+            gradient: self.gradient.lane(k),
+            relative_velocity: self.relative_velocity.lane(k),
+            density_i: self.density_i,
+            density_j: self.density_j.lane(k),
+            mass_j: self.mass_j.lane(k),
+            inverse_density_j: self.inverse_density_j.lane(k),
+            inverse_density_sum: self.inverse_density_sum.lane(k),
+            sound_speed_i: self.sound_speed_i,
+            sound_speed_j: self.sound_speed_j.lane(k),
+            smoothing_length: self.smoothing_length,
+            mu: self.mu.lane(k),
+        }
+    }
+}
+
 /// A viscous acceleration on particle i from particle j, in the momentum-conserving form
 /// `dv_i/dt += m_j f_ij`, `dv_j/dt −= m_i f_ij`, so the pass that visits each pair once
 /// ([`crate::force`]) gives both particles their share of one evaluation.
@@ -50,6 +107,12 @@ pub trait ViscosityTerm<V: Vector>: Copy + Send + Sync + 'static {
     /// `f_ij`, the pair's acceleration per unit mass of the partner (antisymmetric:
     /// `f_ji = −f_ij`). Must not read `mass_j`.
     fn pair_force(&self, pair: &PairData<V>) -> V;
+    /// `f_ij` of a batch of pairs. The default evaluates [`ViscosityTerm::pair_force`] lane by
+    /// lane; a lane form must give the same bits.
+    #[inline(always)]
+    fn pair_force_lanes(&self, pairs: &PairLanes<V>) -> VLanes<V> {
+        VLanes::from_vectors(|k| self.pair_force(&pairs.lane(k)))
+    }
     /// Contribution to dv_i/dt: `m_j f_ij`.
     #[inline(always)]
     fn acceleration(&self, pair: &PairData<V>) -> V {
@@ -63,6 +126,12 @@ pub trait DiffusionTerm<V: Vector>: Copy + Send + Sync + 'static {
     /// `φ_ij`, the pair's density flux (antisymmetric: `φ_ji = −φ_ij`). Must not read
     /// `mass_j`.
     fn density_flux(&self, pair: &PairData<V>) -> f64;
+    /// `φ_ij` of a batch of pairs. The default evaluates [`DiffusionTerm::density_flux`] lane
+    /// by lane; a lane form must give the same bits.
+    #[inline(always)]
+    fn density_flux_lanes(&self, pairs: &PairLanes<V>) -> F64s {
+        F64s::from_fn(|k| self.density_flux(&pairs.lane(k)))
+    }
     /// Contribution to dρ_i/dt: `φ_ij m_j/ρ_j`.
     #[inline(always)]
     fn density_rate(&self, pair: &PairData<V>) -> f64 {
@@ -77,6 +146,10 @@ impl<V: Vector> ViscosityTerm<V> for NoViscosity {
     #[inline(always)]
     fn pair_force(&self, _: &PairData<V>) -> V {
         V::ZERO
+    }
+    #[inline(always)]
+    fn pair_force_lanes(&self, _: &PairLanes<V>) -> VLanes<V> {
+        VLanes::splat(V::ZERO)
     }
 }
 
@@ -101,6 +174,13 @@ impl<V: Vector> ViscosityTerm<V> for ArtificialViscosity {
         let pi = (-self.alpha * c_mean * mu + self.beta * mu * mu) * (2.0 * p.inverse_density_sum);
         p.gradient * (-pi)
     }
+    #[inline(always)]
+    fn pair_force_lanes(&self, p: &PairLanes<V>) -> VLanes<V> {
+        let mu = p.mu.min(F64s::splat(0.0));
+        let c_mean = 0.5 * (p.sound_speed_i + p.sound_speed_j);
+        let pi = (-self.alpha * c_mean * mu + self.beta * mu * mu) * (2.0 * p.inverse_density_sum);
+        p.gradient.scale(-pi)
+    }
 }
 
 /// Laminar viscosity in the form of Lo & Shao (2002), after Morris et al. (1997):
@@ -119,6 +199,15 @@ impl<V: Vector> ViscosityTerm<V> for LaminarViscosity {
             * p.inverse_softened_distance_squared
             * p.inverse_density_sum;
         p.relative_velocity * coef
+    }
+    #[inline(always)]
+    fn pair_force_lanes(&self, p: &PairLanes<V>) -> VLanes<V> {
+        let coef = 4.0
+            * self.kinematic_viscosity
+            * p.offset.dot(p.gradient)
+            * p.inverse_softened_distance_squared
+            * p.inverse_density_sum;
+        p.relative_velocity.scale(coef)
     }
 }
 
@@ -160,6 +249,10 @@ impl<V: Vector> DiffusionTerm<V> for NoDiffusion {
     fn density_flux(&self, _: &PairData<V>) -> f64 {
         0.0
     }
+    #[inline(always)]
+    fn density_flux_lanes(&self, _: &PairLanes<V>) -> F64s {
+        F64s::splat(0.0)
+    }
 }
 
 /// δ-SPH density diffusion of Molteni & Colagrossi (2009, Comput. Phys. Commun. 180):
@@ -180,6 +273,13 @@ impl<V: Vector> DiffusionTerm<V> for DensityDiffusion<V> {
         let hydrostatic = -self.hydrostatic_gradient.dot(p.offset);
         let difference = p.density_j - p.density_i - hydrostatic;
         // (x_j − x_i)·∇_i W_ij = −x_ij·∇_i W_ij (positive for a decreasing kernel).
+        let projection = -p.offset.dot(p.gradient) * p.inverse_softened_distance_squared;
+        self.coefficient * 2.0 * difference * projection
+    }
+    #[inline(always)]
+    fn density_flux_lanes(&self, p: &PairLanes<V>) -> F64s {
+        let hydrostatic = -VLanes::splat(self.hydrostatic_gradient).dot(p.offset);
+        let difference = p.density_j - p.density_i - hydrostatic;
         let projection = -p.offset.dot(p.gradient) * p.inverse_softened_distance_squared;
         self.coefficient * 2.0 * difference * projection
     }

@@ -1,6 +1,7 @@
 //! The Wendland C2 kernel (Wendland 1995) with support 2h.
 
 use ressac_core::kernel::Kernel;
+use ressac_core::lanes::F64s;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -45,6 +46,13 @@ impl Kernel for WendlandC2 {
         } else {
             0.0
         }
+    }
+    #[inline(always)]
+    fn shape_derivative_over_q_lanes(&self, q: F64s) -> F64s {
+        // The scalar form's arithmetic in every lane, without its branch.
+        let t = 1.0 - 0.5 * q;
+        let inside = -5.0 * t * t * t;
+        q.lt(F64s::splat(2.0)).select(inside, F64s::splat(0.0))
     }
     fn normalisation(&self, dim: usize) -> f64 {
         match dim {
