@@ -147,6 +147,70 @@ pub(crate) fn half_stencil_pass<V: Vector>(
     stats
 }
 
+/// Lane k is `field[js[k]]`.
+///
+/// # Safety
+/// Every index of `js` is below `field.len()`.
+#[inline(always)]
+unsafe fn gather_lanes(field: &[f64], js: [usize; LANES]) -> F64s {
+    // SAFETY: the caller guarantees the indices.
+    F64s::from_fn(|k| unsafe { *field.get_unchecked(js[k]) })
+}
+
+/// Lane k is the vector `field[js[k]]`.
+///
+/// # Safety
+/// Every index of `js` is below `field.len()`.
+#[inline(always)]
+unsafe fn gather_vector_lanes<V: Vector>(field: &[V], js: [usize; LANES]) -> VLanes<V> {
+    // SAFETY: the caller guarantees the indices.
+    VLanes::from_vectors(|k| unsafe { *field.get_unchecked(js[k]) })
+}
+
+/// Appends to `batch[*count..]` the particles of `range` within `r2_max` of `x_i`, their
+/// distances computed LANES at a time (the candidates of a cell row are contiguous), and
+/// calls `flush` on the batch whenever it holds `PAIR_BATCH` or more. Without a branch per
+/// candidate: each is written and counted only if inside (about a third of the candidates
+/// are outside, in no predictable order).
+#[inline(always)]
+fn scan_candidates<V: Vector>(
+    positions: &[V],
+    range: std::ops::Range<usize>,
+    x_i: V,
+    r2_max: f64,
+    batch: &mut [u32; PAIR_BATCH + LANES],
+    count: &mut usize,
+    mut flush: impl FnMut(&[u32]),
+) {
+    let x_lanes = VLanes::splat(x_i);
+    let radius_lanes = F64s::splat(r2_max);
+    let mut groups = positions[range.clone()].chunks_exact(LANES);
+    let mut j = range.start;
+    for group in &mut groups {
+        let offsets = x_lanes.minus(VLanes::from_vectors(|k| group[k]));
+        let inside = offsets.dot(offsets).lt(radius_lanes).bits();
+        for k in 0..LANES {
+            batch[*count] = (j + k) as u32;
+            *count += ((inside >> k) & 1) as usize;
+        }
+        j += LANES;
+        if *count >= PAIR_BATCH {
+            flush(&batch[..*count]);
+            *count = 0;
+        }
+    }
+    for x_j in groups.remainder() {
+        let r2 = (x_i - *x_j).norm_squared();
+        batch[*count] = j as u32;
+        *count += usize::from(r2 < r2_max);
+        j += 1;
+    }
+    if *count >= PAIR_BATCH {
+        flush(&batch[..*count]);
+        *count = 0;
+    }
+}
+
 /// What the interaction pass reads.
 pub struct PassInput<'a, V: Vector> {
     /// The neighbour grid (particles sorted by cell).
@@ -577,13 +641,22 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
             }
         };
         if input.boundary_in_sums {
-            input.grid.for_each_neighbour(
-                x_i,
-                input.position,
-                r2_max,
-                ParticleSet::Boundary,
-                |j, d, r2| self.add_pair::<V, false>(input, &particle, &mut sums, j, d, r2),
-            );
+            let mut batch = [0u32; PAIR_BATCH + LANES];
+            let mut count = 0usize;
+            input
+                .grid
+                .for_each_candidate_range(x_i, ParticleSet::Boundary, |range| {
+                    scan_candidates(
+                        input.position,
+                        range,
+                        x_i,
+                        r2_max,
+                        &mut batch,
+                        &mut count,
+                        |full| self.evaluate_wall_batch(input, &particle, x_i, full, &mut sums),
+                    );
+                });
+            self.evaluate_wall_batch(input, &particle, x_i, &batch[..count], &mut sums);
         }
         let acceleration = sums.acceleration + input.body_acceleration;
         let stats = PassStats {
@@ -672,6 +745,178 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         unsafe { shared.add(j, force * -mass_i, mass_i * divergence - flux * i.volume, 1) };
     }
 
+    /// Adds the wall pairs (i, j) of a batch to i's sums: LANES at a time, the rest one by
+    /// one ([`FusedPass::add_pair`] for a wall j; the same bits either way).
+    #[inline(always)]
+    fn evaluate_wall_batch<V: Vector>(
+        &self,
+        input: &PassInput<V>,
+        particle: &PairContext<V>,
+        x_i: V,
+        batch: &[u32],
+        sums: &mut Sums<V>,
+    ) where
+        Vis: ViscosityTerm<V>,
+        Diff: DiffusionTerm<V>,
+    {
+        let mut groups = batch.chunks_exact(LANES);
+        for group in &mut groups {
+            let js: [usize; LANES] = std::array::from_fn(|k| group[k] as usize);
+            self.add_wall_pairs_lanes(input, particle, x_i, sums, js);
+        }
+        for &j in groups.remainder() {
+            let j = j as usize;
+            let offset = x_i - input.position[j];
+            let r2 = offset.norm_squared();
+            self.add_pair::<V, false>(input, particle, sums, j, offset, r2);
+        }
+    }
+
+    /// [`FusedPass::add_pair`] for the wall pairs (i, j_k) of a batch: the same terms in the
+    /// same order, added to i's sums in the batch's order.
+    #[inline(always)]
+    fn add_wall_pairs_lanes<V: Vector>(
+        &self,
+        input: &PassInput<V>,
+        i: &PairContext<V>,
+        x_i: V,
+        sums: &mut Sums<V>,
+        js: [usize; LANES],
+    ) where
+        Vis: ViscosityTerm<V>,
+        Diff: DiffusionTerm<V>,
+    {
+        let pairs = self.pair_lanes(input, i, x_i, js);
+        let (gradient, relative_velocity, mass_j) =
+            (pairs.gradient, pairs.relative_velocity, pairs.mass_j);
+        let density_rate = mass_j * relative_velocity.dot(gradient);
+        // The no-suction rule of `add_pair`: i's tension counts only while it moves away.
+        let approaching = relative_velocity.dot(pairs.offset).lt(F64s::splat(0.0));
+        let own_term = approaching.select(
+            F64s::splat(i.pressure_term.max(0.0)),
+            F64s::splat(i.pressure_term),
+        );
+        // SAFETY: `pair_lanes` checked the indices against every field.
+        let pressure_j = unsafe { gather_lanes(input.pressure_term, js) };
+        let pressure_force = gradient.scale(mass_j * (own_term + pressure_j));
+        let friction = if input.wall_viscosity {
+            Some(self.wall_friction_lanes(input, i, js, &pairs))
+        } else {
+            None
+        };
+        for k in 0..LANES {
+            sums.neighbours += 1;
+            sums.max_mu = sums.max_mu.max(pairs.mu.abs().lane(k));
+            sums.density_rate += density_rate.lane(k);
+            sums.acceleration -= pressure_force.lane(k);
+            if let Some(friction) = &friction {
+                sums.acceleration += friction.lane(k);
+            }
+        }
+    }
+
+    /// [`FusedPass::wall_friction_acceleration`] for the wall pairs of a batch.
+    #[inline(always)]
+    fn wall_friction_lanes<V: Vector>(
+        &self,
+        input: &PassInput<V>,
+        i: &PairContext<V>,
+        js: [usize; LANES],
+        pairs: &PairLanes<V>,
+    ) -> VLanes<V>
+    where
+        Vis: ViscosityTerm<V>,
+    {
+        let viscous_pairs = if input.viscous_velocity.is_empty() {
+            *pairs
+        } else {
+            let nf = input.fluid_count;
+            let walls: [usize; LANES] = std::array::from_fn(|k| js[k] - nf);
+            let last = walls[0].max(walls[1]).max(walls[2]).max(walls[3]);
+            assert!(
+                last < input.viscous_velocity.len(),
+                "wall batch outside the walls"
+            );
+            // SAFETY: checked just above.
+            let v_wall = unsafe { gather_vector_lanes(input.viscous_velocity, walls) };
+            let relative_velocity = VLanes::splat(i.velocity).minus(v_wall);
+            PairLanes {
+                relative_velocity,
+                mu: i.smoothing_length
+                    * relative_velocity.dot(pairs.offset)
+                    * pairs.inverse_softened_distance_squared,
+                ..*pairs
+            }
+        };
+        let friction = &self.wall_friction;
+        let mut acceleration = friction
+            .laminar
+            .pair_force_lanes(&viscous_pairs)
+            .scale(viscous_pairs.mass_j);
+        if friction.scene_term_factor > 0.0 {
+            acceleration = acceleration.plus(
+                self.viscosity
+                    .pair_force_lanes(&viscous_pairs)
+                    .scale(viscous_pairs.mass_j)
+                    .scale(F64s::splat(friction.scene_term_factor)),
+            );
+        }
+        acceleration
+    }
+
+    /// The [`PairLanes`] of the pairs (i, j_k): [`FusedPass::pair_data`] for a batch.
+    #[inline(always)]
+    pub(crate) fn pair_lanes<V: Vector>(
+        &self,
+        input: &PassInput<V>,
+        i: &PairContext<V>,
+        x_i: V,
+        js: [usize; LANES],
+    ) -> PairLanes<V> {
+        // One bounds check for the batch instead of one per lane and field: a check is a
+        // branch, and the vectoriser works only on code without branches.
+        let last = js[0].max(js[1]).max(js[2]).max(js[3]);
+        let n = input.position.len();
+        assert!(
+            last < n
+                && input.velocity.len() == n
+                && input.density.len() == n
+                && input.mass.len() == n
+                && input.sound_speed.len() == n
+                && input.pressure_term.len() == n,
+            "pair batch outside the particles"
+        );
+        // SAFETY: the indices are checked against every field just above.
+        let gather = |field: &[f64]| unsafe { gather_lanes(field, js) };
+        // SAFETY: as for `gather`.
+        let gather_vectors = |field: &[V]| unsafe { gather_vector_lanes(field, js) };
+        let offset = VLanes::splat(x_i).minus(gather_vectors(input.position));
+        let r2 = offset.dot(offset);
+        let gradient = offset.scale(self.kernel.gradient_factor_lanes(r2.sqrt()));
+        let relative_velocity = VLanes::splat(i.velocity).minus(gather_vectors(input.velocity));
+        let rho_j = gather(input.density);
+        let inverse_softened = 1.0 / (r2 + i.softening_squared);
+        let density_sum = i.density + rho_j;
+        let reciprocal = 1.0 / (rho_j * density_sum);
+        let mass_j = gather(input.mass);
+        PairLanes {
+            offset,
+            distance_squared: r2,
+            inverse_softened_distance_squared: inverse_softened,
+            gradient,
+            relative_velocity,
+            density_i: i.density,
+            density_j: rho_j,
+            mass_j,
+            inverse_density_j: density_sum * reciprocal,
+            inverse_density_sum: rho_j * reciprocal,
+            sound_speed_i: i.sound_speed,
+            sound_speed_j: gather(input.sound_speed),
+            smoothing_length: i.smoothing_length,
+            mu: i.smoothing_length * relative_velocity.dot(offset) * inverse_softened,
+        }
+    }
+
     /// [`FusedPass::add_symmetric_pair`] for the pairs (i, j_k) of a batch ([`crate::lanes`]):
     /// the same terms evaluated lane by lane in the same order, then i's shares added to
     /// `sums` and j's to `shared` in the order of the batch, so the sums get the bits of the
@@ -691,52 +936,12 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         Vis: ViscosityTerm<V>,
         Diff: DiffusionTerm<V>,
     {
-        // One bounds check for the batch instead of one per lane and field: a check is a
-        // branch, and the vectoriser works only on code without branches.
-        let last = js[0].max(js[1]).max(js[2]).max(js[3]);
-        let n = input.position.len();
-        assert!(
-            last < n
-                && input.velocity.len() == n
-                && input.density.len() == n
-                && input.mass.len() == n
-                && input.sound_speed.len() == n
-                && input.pressure_term.len() == n,
-            "pair batch outside the particles"
-        );
-        // SAFETY: every index of `js` is below the length of every field (checked above).
-        let gather = |field: &[f64]| F64s::from_fn(|k| unsafe { *field.get_unchecked(js[k]) });
-        // SAFETY: as for `gather`.
-        let gather_vectors =
-            |field: &[V]| VLanes::from_vectors(|k| unsafe { *field.get_unchecked(js[k]) });
-        let offset = VLanes::splat(x_i).minus(gather_vectors(input.position));
-        let r2 = offset.dot(offset);
-        let gradient = offset.scale(self.kernel.gradient_factor_lanes(r2.sqrt()));
-        let relative_velocity = VLanes::splat(i.velocity).minus(gather_vectors(input.velocity));
-        let rho_j = gather(input.density);
-        let inverse_softened = 1.0 / (r2 + i.softening_squared);
-        let density_sum = i.density + rho_j;
-        let reciprocal = 1.0 / (rho_j * density_sum);
-        let mass_j = gather(input.mass);
-        let pairs = PairLanes {
-            offset,
-            distance_squared: r2,
-            inverse_softened_distance_squared: inverse_softened,
-            gradient,
-            relative_velocity,
-            density_i: i.density,
-            density_j: rho_j,
-            mass_j,
-            inverse_density_j: density_sum * reciprocal,
-            inverse_density_sum: rho_j * reciprocal,
-            sound_speed_i: i.sound_speed,
-            sound_speed_j: gather(input.sound_speed),
-            smoothing_length: i.smoothing_length,
-            mu: i.smoothing_length * relative_velocity.dot(offset) * inverse_softened,
-        };
+        let pairs = self.pair_lanes(input, i, x_i, js);
+        let (gradient, mass_j) = (pairs.gradient, pairs.mass_j);
+        // SAFETY: `pair_lanes` checked the indices against every field.
+        let pressure_j = unsafe { gather_lanes(input.pressure_term, js) };
         let signal = F64s::splat(i.sound_speed).max(pairs.sound_speed_j) + pairs.mu.abs();
-        let divergence = relative_velocity.dot(gradient);
-        let pressure_j = gather(input.pressure_term);
+        let divergence = pairs.relative_velocity.dot(gradient);
         let force = gradient
             .scale(-(i.pressure_term + pressure_j))
             .plus(self.viscosity.pair_force_lanes(&pairs));
@@ -800,21 +1005,19 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
             max_mu: 0.0,
             neighbours: 0,
         };
-        // The candidates inside the support are first compacted into a batch without a
-        // branch (about a third of the candidates are rejected, in no predictable order: a
-        // branch per candidate mispredicted often), then evaluated.
-        let mut batch = [0u32; PAIR_BATCH];
+        // The candidates inside the support are first compacted into a batch, then evaluated.
+        let mut batch = [0u32; PAIR_BATCH + LANES];
         let mut count = 0usize;
         for range in std::iter::once(own).chain(ahead.iter().cloned()) {
-            for j in range {
-                let r2 = (x_i - positions[j]).norm_squared();
-                batch[count] = j as u32;
-                count += usize::from(r2 < r2_max);
-                if count == PAIR_BATCH {
-                    self.evaluate_batch(input, shared, &particle, x_i, &batch, &mut sums);
-                    count = 0;
-                }
-            }
+            scan_candidates(
+                positions,
+                range,
+                x_i,
+                r2_max,
+                &mut batch,
+                &mut count,
+                |full| self.evaluate_batch(input, shared, &particle, x_i, full, &mut sums),
+            );
         }
         self.evaluate_batch(input, shared, &particle, x_i, &batch[..count], &mut sums);
         // SAFETY: i lies in the block, which only this task writes in this phase.

@@ -98,6 +98,12 @@ impl F64s {
 }
 
 impl Mask {
+    /// Bit k set where lane k is set.
+    #[inline(always)]
+    pub fn bits(self) -> u32 {
+        backend::bits(self.0)
+    }
+
     /// Lane k is `if_true`'s where the mask is set, `if_false`'s elsewhere.
     #[inline(always)]
     pub fn select(self, if_true: F64s, if_false: F64s) -> F64s {
@@ -227,6 +233,11 @@ mod backend {
         unsafe { _mm256_cmp_pd::<_CMP_LT_OQ>(a, b) }
     }
     #[inline(always)]
+    pub(super) fn bits(mask: Lanes) -> u32 {
+        // SAFETY: this module is compiled only when the build enables AVX.
+        unsafe { _mm256_movemask_pd(mask) as u32 }
+    }
+    #[inline(always)]
     pub(super) fn select(mask: Lanes, if_true: Lanes, if_false: Lanes) -> Lanes {
         // SAFETY: this module is compiled only when the build enables AVX.
         unsafe { _mm256_blendv_pd(if_false, if_true, mask) }
@@ -293,6 +304,14 @@ mod backend {
     #[inline(always)]
     pub(super) fn lt(a: Lanes, b: Lanes) -> Lanes {
         zip(a, b, |x, y| if x < y { 1.0 } else { 0.0 })
+    }
+    #[inline(always)]
+    pub(super) fn bits(mask: Lanes) -> u32 {
+        (0..4).map(|k| u32::from(mask[k] != 0.0) << k).sum()
+    }
+    #[inline(always)]
+    pub(super) fn bits(mask: Lanes) -> u32 {
+        (0..4).map(|k| u32::from(mask[k] != 0.0) << k).sum()
     }
     #[inline(always)]
     pub(super) fn select(mask: Lanes, if_true: Lanes, if_false: Lanes) -> Lanes {
