@@ -50,7 +50,7 @@ pub const MAX_CHUNK: usize = 2048;
 pub const SWEEP_MAX_BLOCKS: usize = 16;
 
 /// Candidates compacted before they are evaluated in the half-stencil sweep.
-const PAIR_BATCH: usize = 64;
+pub(crate) const PAIR_BATCH: usize = 64;
 
 /// The fluid particles' sums (dv/dt, dρ/dt, neighbour count) as raw pointers, written by
 /// the blocks of one colour of the half-stencil sweep in parallel. Sound because the blocks
@@ -152,7 +152,7 @@ pub(crate) fn half_stencil_pass<V: Vector>(
 /// # Safety
 /// Every index of `js` is below `field.len()`.
 #[inline(always)]
-unsafe fn gather_lanes(field: &[f64], js: [usize; LANES]) -> F64s {
+pub(crate) unsafe fn gather_lanes(field: &[f64], js: [usize; LANES]) -> F64s {
     // SAFETY: the caller guarantees the indices.
     F64s::from_fn(|k| unsafe { *field.get_unchecked(js[k]) })
 }
@@ -162,7 +162,7 @@ unsafe fn gather_lanes(field: &[f64], js: [usize; LANES]) -> F64s {
 /// # Safety
 /// Every index of `js` is below `field.len()`.
 #[inline(always)]
-unsafe fn gather_vector_lanes<V: Vector>(field: &[V], js: [usize; LANES]) -> VLanes<V> {
+pub(crate) unsafe fn gather_vector_lanes<V: Vector>(field: &[V], js: [usize; LANES]) -> VLanes<V> {
     // SAFETY: the caller guarantees the indices.
     VLanes::from_vectors(|k| unsafe { *field.get_unchecked(js[k]) })
 }
@@ -173,7 +173,7 @@ unsafe fn gather_vector_lanes<V: Vector>(field: &[V], js: [usize; LANES]) -> VLa
 /// candidate: each is written and counted only if inside (about a third of the candidates
 /// are outside, in no predictable order).
 #[inline(always)]
-fn scan_candidates<V: Vector>(
+pub(crate) fn scan_candidates<V: Vector>(
     positions: &[V],
     range: std::ops::Range<usize>,
     x_i: V,
@@ -817,7 +817,7 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
 
     /// [`FusedPass::wall_friction_acceleration`] for the wall pairs of a batch.
     #[inline(always)]
-    fn wall_friction_lanes<V: Vector>(
+    pub(crate) fn wall_friction_lanes<V: Vector>(
         &self,
         input: &PassInput<V>,
         i: &PairContext<V>,

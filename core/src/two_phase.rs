@@ -29,10 +29,11 @@
 //! phases; the scene checks refuse the others.
 
 use crate::force::{
-    half_stencil_pass, FusedPass, PairTraversal, PassInput, PassOutput, PassStats, SharedSums,
-    MAX_CHUNK, MIN_CHUNK,
+    gather_lanes, half_stencil_pass, scan_candidates, FusedPass, PairContext, PairTraversal,
+    PassInput, PassOutput, PassStats, SharedSums, MAX_CHUNK, MIN_CHUNK, PAIR_BATCH,
 };
 use crate::kernel::Kernel;
+use crate::lanes::{F64s, LANES};
 use crate::neighbours::{CellBlock, ParticleSet};
 use crate::pair_terms::{DiffusionTerm, ViscosityTerm};
 use crate::particles::AIR_BODY;
@@ -96,6 +97,15 @@ struct TwoPhaseSums<V: Vector> {
     diffusion: f64,
     max_mu: f64,
     neighbours: u32,
+}
+
+/// The sums of fluid particle i over its pairs in the half-stencil sweep.
+struct SweepSums<V: Vector> {
+    acceleration: V,
+    density_rate: f64,
+    neighbours: u32,
+    /// The largest `max(c_i, c_j) + |μ_ij|` of its pairs.
+    max_signal: f64,
 }
 
 impl<V: Vector> TwoPhaseSums<V> {
@@ -211,26 +221,109 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
             return;
         }
         let water = &self.water;
-        let p_i = input.pressure[i];
-        input.grid.for_each_neighbour(
-            input.position[i],
-            input.position,
-            water.kernel.radius_squared,
-            ParticleSet::Boundary,
-            |j, offset, r2| {
-                let pair = water.pair_data(input, particle, j, offset, r2);
-                // A wall never draws the fluid in (as in the single-phase pass).
-                let own = if pair.relative_velocity.dot(offset) >= 0.0 {
-                    p_i
-                } else {
-                    p_i.max(0.0)
-                };
-                sums.add_neighbour(&pair, own + input.pressure[j]);
-                if input.wall_viscosity {
-                    sums.viscous += water.wall_friction_acceleration(input, particle, j, &pair);
-                }
-            },
+        let x_i = input.position[i];
+        let r2_max = water.kernel.radius_squared;
+        let mut batch = [0u32; PAIR_BATCH + LANES];
+        let mut count = 0usize;
+        input
+            .grid
+            .for_each_candidate_range(x_i, ParticleSet::Boundary, |range| {
+                scan_candidates(
+                    input.position,
+                    range,
+                    x_i,
+                    r2_max,
+                    &mut batch,
+                    &mut count,
+                    |full| self.wall_batch(input, particle, x_i, full, sums),
+                );
+            });
+        self.wall_batch(input, particle, x_i, &batch[..count], sums);
+    }
+
+    /// The wall pairs (i, j) of a batch: LANES at a time, the rest one by one.
+    #[inline(always)]
+    fn wall_batch<V: Vector>(
+        &self,
+        input: &PassInput<V>,
+        particle: &PairContext<V>,
+        x_i: V,
+        batch: &[u32],
+        sums: &mut TwoPhaseSums<V>,
+    ) where
+        Vis: ViscosityTerm<V>,
+    {
+        let water = &self.water;
+        let p_i = input.pressure[particle.index];
+        let mut groups = batch.chunks_exact(LANES);
+        for group in &mut groups {
+            let js: [usize; LANES] = std::array::from_fn(|k| group[k] as usize);
+            self.wall_pairs_lanes(input, particle, x_i, js, sums);
+        }
+        for &j in groups.remainder() {
+            let j = j as usize;
+            let offset = x_i - input.position[j];
+            let pair = water.pair_data(input, particle, j, offset, offset.norm_squared());
+            // A wall never draws the fluid in (as in the single-phase pass).
+            let own = if pair.relative_velocity.dot(offset) >= 0.0 {
+                p_i
+            } else {
+                p_i.max(0.0)
+            };
+            sums.add_neighbour(&pair, own + input.pressure[j]);
+            if input.wall_viscosity {
+                sums.viscous += water.wall_friction_acceleration(input, particle, j, &pair);
+            }
+        }
+    }
+
+    /// The wall pairs (i, j_k) of a batch in lanes: the arithmetic of the scalar remainder
+    /// of [`TwoPhasePass::wall_batch`], added to the sums in the batch's order.
+    #[inline(always)]
+    fn wall_pairs_lanes<V: Vector>(
+        &self,
+        input: &PassInput<V>,
+        particle: &PairContext<V>,
+        x_i: V,
+        js: [usize; LANES],
+        sums: &mut TwoPhaseSums<V>,
+    ) where
+        Vis: ViscosityTerm<V>,
+    {
+        let water = &self.water;
+        let p_i = input.pressure[particle.index];
+        let pairs = water.pair_lanes(input, particle, x_i, js);
+        let last = js[0].max(js[1]).max(js[2]).max(js[3]);
+        assert!(
+            last < input.pressure.len(),
+            "wall batch outside the particles"
         );
+        // SAFETY: checked just above.
+        let pressure_j = unsafe { gather_lanes(input.pressure, js) };
+        let approaching = pairs
+            .relative_velocity
+            .dot(pairs.offset)
+            .lt(F64s::splat(0.0));
+        let own = approaching.select(F64s::splat(p_i.max(0.0)), F64s::splat(p_i));
+        let pressure_sum = own + pressure_j;
+        let volume_j = pairs.mass_j * pairs.inverse_density_j;
+        let divergence = volume_j * pairs.relative_velocity.dot(pairs.gradient);
+        let pressure_force = pairs.gradient.scale(volume_j * pressure_sum);
+        let mu = pairs.mu.abs();
+        let friction = if input.wall_viscosity {
+            Some(water.wall_friction_lanes(input, particle, js, &pairs))
+        } else {
+            None
+        };
+        for k in 0..LANES {
+            sums.neighbours += 1;
+            sums.max_mu = sums.max_mu.max(mu.lane(k));
+            sums.divergence += divergence.lane(k);
+            sums.pressure_force += pressure_force.lane(k);
+            if let Some(friction) = &friction {
+                sums.viscous += friction.lane(k);
+            }
+        }
     }
 
     /// Sweeps one block of the half-stencil sweep: every fluid pair whose first particle
@@ -257,50 +350,172 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         input.grid.for_each_half_stencil(block, |i, own, ahead| {
             let x_i = positions[i];
             let particle = water.context(i, input);
-            let air_i = input.body[i] == AIR_BODY;
-            let diffusion = self.diffusion_of(air_i);
-            let (p_i, rho_i, volume_i, mass_i) = (
-                input.pressure[i],
-                particle.density,
-                particle.volume,
-                input.mass[i],
-            );
-            let (mut acceleration_i, mut rate_i, mut count_i) = (V::ZERO, 0.0, 0u32);
+            let mut sums = SweepSums {
+                acceleration: V::ZERO,
+                density_rate: 0.0,
+                neighbours: 0,
+                max_signal: 0.0,
+            };
+            // The candidates inside the support are compacted into a batch, then evaluated
+            // LANES pairs at a time (the same bits as one by one).
+            let mut batch = [0u32; PAIR_BATCH + LANES];
+            let mut count = 0usize;
             for range in std::iter::once(own).chain(ahead.iter().cloned()) {
-                for j in range {
-                    let offset = x_i - positions[j];
-                    let r2 = offset.norm_squared();
-                    if r2 >= r2_max {
-                        continue;
-                    }
-                    let pair = water.pair_data(input, &particle, j, offset, r2);
-                    let rho_j = pair.density_j;
-                    let volume_j = pair.mass_j * pair.inverse_density_j;
-                    let pressure_gradient = pair.gradient * (p_i + input.pressure[j]);
-                    let divergence = pair.relative_velocity.dot(pair.gradient);
-                    let viscous = water.viscosity.pair_force(&pair);
-                    acceleration_i +=
-                        viscous * pair.mass_j - pressure_gradient * (volume_j / rho_i);
-                    rate_i += rho_i * volume_j * divergence;
-                    let acceleration_j = pressure_gradient * (volume_i / rho_j) - viscous * mass_i;
-                    let mut rate_j = rho_j * volume_i * divergence;
-                    if (input.body[j] == AIR_BODY) == air_i {
-                        let flux = diffusion.density_flux(&pair);
-                        rate_i += flux * volume_j;
-                        rate_j -= flux * volume_i;
-                    }
-                    max_signal = max_signal
-                        .max(particle.sound_speed.max(pair.sound_speed_j) + pair.mu.abs());
-                    count_i += 1;
-                    // SAFETY: j lies in a cell ahead of i's, which only this block writes in
-                    // this phase (`CellGrid::half_sweep_phases`).
-                    unsafe { shared.add(j, acceleration_j, rate_j, 1) };
-                }
+                scan_candidates(
+                    positions,
+                    range,
+                    x_i,
+                    r2_max,
+                    &mut batch,
+                    &mut count,
+                    |full| self.sweep_batch(input, shared, &particle, x_i, full, &mut sums),
+                );
             }
+            self.sweep_batch(input, shared, &particle, x_i, &batch[..count], &mut sums);
+            max_signal = max_signal.max(sums.max_signal);
             // SAFETY: i lies in the block, which only this task writes in this phase.
-            unsafe { shared.add(i, acceleration_i, rate_i, count_i) };
+            unsafe { shared.add(i, sums.acceleration, sums.density_rate, sums.neighbours) };
         });
         max_signal
+    }
+
+    /// The fluid pairs (i, j) of a batch of the half-stencil sweep: LANES at a time, the
+    /// rest one by one.
+    #[inline(always)]
+    fn sweep_batch<V: Vector>(
+        &self,
+        input: &PassInput<V>,
+        shared: &SharedSums<V>,
+        particle: &PairContext<V>,
+        x_i: V,
+        batch: &[u32],
+        sums: &mut SweepSums<V>,
+    ) where
+        Vis: ViscosityTerm<V>,
+        Diff: DiffusionTerm<V>,
+    {
+        let mut groups = batch.chunks_exact(LANES);
+        for group in &mut groups {
+            let js: [usize; LANES] = std::array::from_fn(|k| group[k] as usize);
+            self.sweep_pairs_lanes(input, shared, particle, x_i, js, sums);
+        }
+        for &j in groups.remainder() {
+            self.sweep_pair(input, shared, particle, x_i, j as usize, sums);
+        }
+    }
+
+    /// One fluid pair (i, j) of the half-stencil sweep, evaluated once; i's shares go to
+    /// `sums`, j's to `shared` (see [`TwoPhasePass::sweep_block`]).
+    #[inline(always)]
+    fn sweep_pair<V: Vector>(
+        &self,
+        input: &PassInput<V>,
+        shared: &SharedSums<V>,
+        particle: &PairContext<V>,
+        x_i: V,
+        j: usize,
+        sums: &mut SweepSums<V>,
+    ) where
+        Vis: ViscosityTerm<V>,
+        Diff: DiffusionTerm<V>,
+    {
+        let water = &self.water;
+        let i = particle.index;
+        let air_i = input.body[i] == AIR_BODY;
+        let (p_i, rho_i, volume_i, mass_i) = (
+            input.pressure[i],
+            particle.density,
+            particle.volume,
+            input.mass[i],
+        );
+        let offset = x_i - input.position[j];
+        let r2 = offset.norm_squared();
+        let pair = water.pair_data(input, particle, j, offset, r2);
+        let rho_j = pair.density_j;
+        let volume_j = pair.mass_j * pair.inverse_density_j;
+        let pressure_gradient = pair.gradient * (p_i + input.pressure[j]);
+        let divergence = pair.relative_velocity.dot(pair.gradient);
+        let viscous = water.viscosity.pair_force(&pair);
+        sums.acceleration += viscous * pair.mass_j - pressure_gradient * (volume_j / rho_i);
+        sums.density_rate += rho_i * volume_j * divergence;
+        let acceleration_j = pressure_gradient * (volume_i / rho_j) - viscous * mass_i;
+        let mut rate_j = rho_j * volume_i * divergence;
+        if (input.body[j] == AIR_BODY) == air_i {
+            let flux = self.diffusion_of(air_i).density_flux(&pair);
+            sums.density_rate += flux * volume_j;
+            rate_j -= flux * volume_i;
+        }
+        sums.max_signal = sums
+            .max_signal
+            .max(particle.sound_speed.max(pair.sound_speed_j) + pair.mu.abs());
+        sums.neighbours += 1;
+        // SAFETY: j lies in a cell ahead of i's, which only this block writes in this phase
+        // (`CellGrid::half_sweep_phases`).
+        unsafe { shared.add(j, acceleration_j, rate_j, 1) };
+    }
+
+    /// [`TwoPhasePass::sweep_pair`] for the pairs (i, j_k) of a batch: the same arithmetic
+    /// lane by lane, the shares added in the batch's order.
+    #[inline(always)]
+    fn sweep_pairs_lanes<V: Vector>(
+        &self,
+        input: &PassInput<V>,
+        shared: &SharedSums<V>,
+        particle: &PairContext<V>,
+        x_i: V,
+        js: [usize; LANES],
+        sums: &mut SweepSums<V>,
+    ) where
+        Vis: ViscosityTerm<V>,
+        Diff: DiffusionTerm<V>,
+    {
+        let water = &self.water;
+        let i = particle.index;
+        let air_i = input.body[i] == AIR_BODY;
+        let (p_i, rho_i, volume_i, mass_i) = (
+            input.pressure[i],
+            particle.density,
+            particle.volume,
+            input.mass[i],
+        );
+        let pairs = water.pair_lanes(input, particle, x_i, js);
+        let last = js[0].max(js[1]).max(js[2]).max(js[3]);
+        assert!(
+            last < input.pressure.len() && last < input.body.len(),
+            "pair batch outside the particles"
+        );
+        // SAFETY: checked just above.
+        let pressure_j = unsafe { gather_lanes(input.pressure, js) };
+        let rho_j = pairs.density_j;
+        let volume_j = pairs.mass_j * pairs.inverse_density_j;
+        let pressure_gradient = pairs.gradient.scale(p_i + pressure_j);
+        let divergence = pairs.relative_velocity.dot(pairs.gradient);
+        let viscous = water.viscosity.pair_force_lanes(&pairs);
+        let acceleration_i = viscous
+            .scale(pairs.mass_j)
+            .minus(pressure_gradient.scale(volume_j / rho_i));
+        let rate_i = rho_i * volume_j * divergence;
+        let acceleration_j = pressure_gradient
+            .scale(volume_i / rho_j)
+            .minus(viscous.scale(F64s::splat(mass_i)));
+        let rate_j = rho_j * volume_i * divergence;
+        let flux = self.diffusion_of(air_i).density_flux_lanes(&pairs);
+        let (flux_i, flux_j) = (flux * volume_j, flux * volume_i);
+        let signal = F64s::splat(particle.sound_speed).max(pairs.sound_speed_j) + pairs.mu.abs();
+        for (k, &j) in js.iter().enumerate() {
+            sums.acceleration += acceleration_i.lane(k);
+            sums.density_rate += rate_i.lane(k);
+            let mut rate_j = rate_j.lane(k);
+            // SAFETY: j < body.len() (checked above).
+            if (unsafe { *input.body.get_unchecked(j) } == AIR_BODY) == air_i {
+                sums.density_rate += flux_i.lane(k);
+                rate_j -= flux_j.lane(k);
+            }
+            sums.max_signal = sums.max_signal.max(signal.lane(k));
+            sums.neighbours += 1;
+            // SAFETY: as in `sweep_pair`.
+            unsafe { shared.add(j, acceleration_j.lane(k), rate_j, 1) };
+        }
     }
 
     /// The fluid particles' entries by the half-stencil sweep (fluid pairs) and a gather of
