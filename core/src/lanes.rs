@@ -159,7 +159,7 @@ impl AddAssign for F64s {
 /// The lane operations on AVX registers. Each is the IEEE operation of the scalar code
 /// (no fused multiply-add), so the lanes give the scalar bits.
 #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
-mod backend {
+mod avx {
     use std::arch::x86_64::*;
 
     pub(super) type Lanes = __m256d;
@@ -244,9 +244,18 @@ mod backend {
     }
 }
 
-/// The lane operations as plain arrays, for builds without AVX.
+#[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+use avx as backend;
 #[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
-mod backend {
+use portable as backend;
+
+/// The lane operations as plain arrays, for builds without AVX (compiled in every build, so
+/// that the tests compare it with the AVX operations).
+#[cfg_attr(
+    all(target_arch = "x86_64", target_feature = "avx", not(test)),
+    allow(dead_code)
+)]
+mod portable {
     pub(super) type Lanes = [f64; 4];
 
     #[inline(always)]
@@ -304,10 +313,6 @@ mod backend {
     #[inline(always)]
     pub(super) fn lt(a: Lanes, b: Lanes) -> Lanes {
         zip(a, b, |x, y| if x < y { 1.0 } else { 0.0 })
-    }
-    #[inline(always)]
-    pub(super) fn bits(mask: Lanes) -> u32 {
-        (0..4).map(|k| u32::from(mask[k] != 0.0) << k).sum()
     }
     #[inline(always)]
     pub(super) fn bits(mask: Lanes) -> u32 {
@@ -431,6 +436,58 @@ mod tests {
                 x.gt(y).select(x, y).lane(k),
                 if a[k] > b[k] { a[k] } else { b[k] }
             );
+        }
+    }
+
+    /// The AVX operations and the plain arrays give the same bits on awkward values
+    /// (subnormals, signed zeros, huge and tiny magnitudes).
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+    #[test]
+    fn avx_and_portable_lanes_give_the_same_bits() {
+        let values = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.5,
+            1e-310,
+            -3e-320,
+            1e300,
+            7.0 / 3.0,
+            2f64.sqrt(),
+            -1e-12,
+            0.1,
+            4.0e15,
+        ];
+        let bits = |lanes: [f64; 4]| lanes.map(f64::to_bits);
+        for w in values.windows(8) {
+            let (a, b) = ([w[0], w[1], w[2], w[3]], [w[4], w[5], w[6], w[7]]);
+            let (x, y) = (avx::from_array(a), avx::from_array(b));
+            let (p, q) = (portable::from_array(a), portable::from_array(b));
+            let pairs: [([f64; 4], [f64; 4]); 10] = [
+                (
+                    avx::to_array(avx::splat(a[0])),
+                    portable::to_array(portable::splat(a[0])),
+                ),
+                (avx::to_array(avx::min(x, y)), portable::min(p, q)),
+                (avx::to_array(avx::max(x, y)), portable::max(p, q)),
+                (avx::to_array(avx::add(x, y)), portable::add(p, q)),
+                (avx::to_array(avx::sub(x, y)), portable::sub(p, q)),
+                (avx::to_array(avx::mul(x, y)), portable::mul(p, q)),
+                (avx::to_array(avx::div(x, y)), portable::div(p, q)),
+                (avx::to_array(avx::neg(x)), portable::neg(p)),
+                (
+                    avx::to_array(avx::sqrt(avx::abs(x))),
+                    portable::sqrt(portable::abs(p)),
+                ),
+                (
+                    avx::to_array(avx::select(avx::lt(x, y), x, y)),
+                    portable::select(portable::lt(p, q), p, q),
+                ),
+            ];
+            for (k, (fast, plain)) in pairs.iter().enumerate() {
+                assert_eq!(bits(*fast), bits(*plain), "operation {k} on {a:?}, {b:?}");
+            }
+            assert_eq!(avx::bits(avx::lt(x, y)), portable::bits(portable::lt(p, q)));
         }
     }
 
