@@ -23,7 +23,7 @@
 //! [`ForceSpec::build`] turns a run-time choice into one concrete loop.
 
 use crate::kernel::{Kernel, KernelEval};
-use crate::lanes::{F64s, VLanes, LANES};
+use crate::lanes::{F64s, VLanes, LANES, LANES_ARE_VECTORS};
 use crate::neighbours::{CellBlock, CellGrid, ParticleSet};
 use crate::pair_terms::{
     ArtificialViscosity, DensityDiffusion, DiffusionChoice, DiffusionTerm, LaminarViscosity,
@@ -167,6 +167,17 @@ pub(crate) unsafe fn gather_vector_lanes<V: Vector>(field: &[V], js: [usize; LAN
     VLanes::from_vectors(|k| unsafe { *field.get_unchecked(js[k]) })
 }
 
+/// How many of `len` items go through the lanes: whole groups of LANES where the lanes are
+/// vector registers, none elsewhere.
+#[inline(always)]
+pub(crate) fn lane_part(len: usize) -> usize {
+    if LANES_ARE_VECTORS {
+        len / LANES * LANES
+    } else {
+        0
+    }
+}
+
 /// Appends to `batch[*count..]` the particles of `range` within `r2_max` of `x_i`, their
 /// distances computed LANES at a time (the candidates of a cell row are contiguous), and
 /// calls `flush` on the batch whenever it holds `PAIR_BATCH` or more. Without a branch per
@@ -184,9 +195,9 @@ pub(crate) fn scan_candidates<V: Vector>(
 ) {
     let x_lanes = VLanes::splat(x_i);
     let radius_lanes = F64s::splat(r2_max);
-    let mut groups = positions[range.clone()].chunks_exact(LANES);
+    let (grouped, rest) = positions[range.clone()].split_at(lane_part(range.len()));
     let mut j = range.start;
-    for group in &mut groups {
+    for group in grouped.chunks_exact(LANES) {
         let offsets = x_lanes.minus(VLanes::from_vectors(|k| group[k]));
         let inside = offsets.dot(offsets).lt(radius_lanes).bits();
         for k in 0..LANES {
@@ -199,7 +210,7 @@ pub(crate) fn scan_candidates<V: Vector>(
             *count = 0;
         }
     }
-    for x_j in groups.remainder() {
+    for x_j in rest {
         let r2 = (x_i - *x_j).norm_squared();
         batch[*count] = j as u32;
         *count += usize::from(r2 < r2_max);
@@ -759,12 +770,12 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         Vis: ViscosityTerm<V>,
         Diff: DiffusionTerm<V>,
     {
-        let mut groups = batch.chunks_exact(LANES);
-        for group in &mut groups {
+        let (grouped, rest) = batch.split_at(lane_part(batch.len()));
+        for group in grouped.chunks_exact(LANES) {
             let js: [usize; LANES] = std::array::from_fn(|k| group[k] as usize);
             self.add_wall_pairs_lanes(input, particle, x_i, sums, js);
         }
-        for &j in groups.remainder() {
+        for &j in rest {
             let j = j as usize;
             let offset = x_i - input.position[j];
             let r2 = offset.norm_squared();
@@ -1042,12 +1053,12 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         Diff: DiffusionTerm<V>,
     {
         let mass_i = input.mass[particle.index];
-        let mut groups = batch.chunks_exact(LANES);
-        for group in &mut groups {
+        let (grouped, rest) = batch.split_at(lane_part(batch.len()));
+        for group in grouped.chunks_exact(LANES) {
             let js: [usize; LANES] = std::array::from_fn(|k| group[k] as usize);
             self.add_symmetric_pairs_lanes(input, particle, x_i, mass_i, sums, shared, js);
         }
-        for &j in groups.remainder() {
+        for &j in rest {
             let j = j as usize;
             let offset = x_i - input.position[j];
             let r2 = offset.norm_squared();

@@ -20,6 +20,11 @@ use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub};
 /// for four.)
 pub const LANES: usize = 4;
 
+/// Whether the lanes are AVX registers in this build. Without AVX the pair loops evaluate
+/// their pairs one by one instead (the same bits): the plain-array lanes were slower than
+/// the scalar code (dam break, dx = 0.005 m, 1 s, one thread: 5.3 s against 4.8 s).
+pub const LANES_ARE_VECTORS: bool = cfg!(all(target_arch = "x86_64", target_feature = "avx"));
+
 /// One `f64` per pair of a batch: an AVX register where the build enables AVX
 /// (`.cargo/config.toml` builds for the machine's own CPU), four `f64` elsewhere.
 #[derive(Clone, Copy, Debug)]

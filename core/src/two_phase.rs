@@ -29,8 +29,8 @@
 //! phases; the scene checks refuse the others.
 
 use crate::force::{
-    gather_lanes, half_stencil_pass, scan_candidates, FusedPass, PairContext, PairTraversal,
-    PassInput, PassOutput, PassStats, SharedSums, MAX_CHUNK, MIN_CHUNK, PAIR_BATCH,
+    gather_lanes, half_stencil_pass, lane_part, scan_candidates, FusedPass, PairContext,
+    PairTraversal, PassInput, PassOutput, PassStats, SharedSums, MAX_CHUNK, MIN_CHUNK, PAIR_BATCH,
 };
 use crate::kernel::Kernel;
 use crate::lanes::{F64s, LANES};
@@ -255,12 +255,12 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
     {
         let water = &self.water;
         let p_i = input.pressure[particle.index];
-        let mut groups = batch.chunks_exact(LANES);
-        for group in &mut groups {
+        let (grouped, rest) = batch.split_at(lane_part(batch.len()));
+        for group in grouped.chunks_exact(LANES) {
             let js: [usize; LANES] = std::array::from_fn(|k| group[k] as usize);
             self.wall_pairs_lanes(input, particle, x_i, js, sums);
         }
-        for &j in groups.remainder() {
+        for &j in rest {
             let j = j as usize;
             let offset = x_i - input.position[j];
             let pair = water.pair_data(input, particle, j, offset, offset.norm_squared());
@@ -394,12 +394,12 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         Vis: ViscosityTerm<V>,
         Diff: DiffusionTerm<V>,
     {
-        let mut groups = batch.chunks_exact(LANES);
-        for group in &mut groups {
+        let (grouped, rest) = batch.split_at(lane_part(batch.len()));
+        for group in grouped.chunks_exact(LANES) {
             let js: [usize; LANES] = std::array::from_fn(|k| group[k] as usize);
             self.sweep_pairs_lanes(input, shared, particle, x_i, js, sums);
         }
-        for &j in groups.remainder() {
+        for &j in rest {
             self.sweep_pair(input, shared, particle, x_i, j as usize, sums);
         }
     }
