@@ -99,6 +99,17 @@ struct TwoPhaseSums<V: Vector> {
     neighbours: u32,
 }
 
+/// What the two-phase pairs of fluid particle i read about i beyond its [`PairContext`],
+/// read once per particle.
+struct SweepParticle {
+    /// Whether i is air.
+    air: bool,
+    /// p_i (with the background pressure).
+    pressure: f64,
+    /// m_i.
+    mass: f64,
+}
+
 /// The sums of fluid particle i over its pairs in the half-stencil sweep.
 struct SweepSums<V: Vector> {
     acceleration: V,
@@ -350,6 +361,11 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         input.grid.for_each_half_stencil(block, |i, own, ahead| {
             let x_i = positions[i];
             let particle = water.context(i, input);
+            let phase_i = SweepParticle {
+                air: input.body[i] == AIR_BODY,
+                pressure: input.pressure[i],
+                mass: input.mass[i],
+            };
             let mut sums = SweepSums {
                 acceleration: V::ZERO,
                 density_rate: 0.0,
@@ -368,10 +384,20 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
                     r2_max,
                     &mut batch,
                     &mut count,
-                    |full| self.sweep_batch(input, shared, &particle, x_i, full, &mut sums),
+                    |full| {
+                        self.sweep_batch(input, shared, &particle, &phase_i, x_i, full, &mut sums)
+                    },
                 );
             }
-            self.sweep_batch(input, shared, &particle, x_i, &batch[..count], &mut sums);
+            self.sweep_batch(
+                input,
+                shared,
+                &particle,
+                &phase_i,
+                x_i,
+                &batch[..count],
+                &mut sums,
+            );
             max_signal = max_signal.max(sums.max_signal);
             // SAFETY: i lies in the block, which only this task writes in this phase.
             unsafe { shared.add(i, sums.acceleration, sums.density_rate, sums.neighbours) };
@@ -382,11 +408,13 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
     /// The fluid pairs (i, j) of a batch of the half-stencil sweep: LANES at a time, the
     /// rest one by one.
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn sweep_batch<V: Vector>(
         &self,
         input: &PassInput<V>,
         shared: &SharedSums<V>,
         particle: &PairContext<V>,
+        phase_i: &SweepParticle,
         x_i: V,
         batch: &[u32],
         sums: &mut SweepSums<V>,
@@ -397,21 +425,23 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         let (grouped, rest) = batch.split_at(lane_part(batch.len()));
         for group in grouped.chunks_exact(LANES) {
             let js: [usize; LANES] = std::array::from_fn(|k| group[k] as usize);
-            self.sweep_pairs_lanes(input, shared, particle, x_i, js, sums);
+            self.sweep_pairs_lanes(input, shared, particle, phase_i, x_i, js, sums);
         }
         for &j in rest {
-            self.sweep_pair(input, shared, particle, x_i, j as usize, sums);
+            self.sweep_pair(input, shared, particle, phase_i, x_i, j as usize, sums);
         }
     }
 
     /// One fluid pair (i, j) of the half-stencil sweep, evaluated once; i's shares go to
     /// `sums`, j's to `shared` (see [`TwoPhasePass::sweep_block`]).
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn sweep_pair<V: Vector>(
         &self,
         input: &PassInput<V>,
         shared: &SharedSums<V>,
         particle: &PairContext<V>,
+        phase_i: &SweepParticle,
         x_i: V,
         j: usize,
         sums: &mut SweepSums<V>,
@@ -420,14 +450,8 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         Diff: DiffusionTerm<V>,
     {
         let water = &self.water;
-        let i = particle.index;
-        let air_i = input.body[i] == AIR_BODY;
-        let (p_i, rho_i, volume_i, mass_i) = (
-            input.pressure[i],
-            particle.density,
-            particle.volume,
-            input.mass[i],
-        );
+        let (air_i, p_i, mass_i) = (phase_i.air, phase_i.pressure, phase_i.mass);
+        let (rho_i, volume_i) = (particle.density, particle.volume);
         let offset = x_i - input.position[j];
         let r2 = offset.norm_squared();
         let pair = water.pair_data(input, particle, j, offset, r2);
@@ -457,11 +481,13 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
     /// [`TwoPhasePass::sweep_pair`] for the pairs (i, j_k) of a batch: the same arithmetic
     /// lane by lane, the shares added in the batch's order.
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn sweep_pairs_lanes<V: Vector>(
         &self,
         input: &PassInput<V>,
         shared: &SharedSums<V>,
         particle: &PairContext<V>,
+        phase_i: &SweepParticle,
         x_i: V,
         js: [usize; LANES],
         sums: &mut SweepSums<V>,
@@ -470,14 +496,8 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         Diff: DiffusionTerm<V>,
     {
         let water = &self.water;
-        let i = particle.index;
-        let air_i = input.body[i] == AIR_BODY;
-        let (p_i, rho_i, volume_i, mass_i) = (
-            input.pressure[i],
-            particle.density,
-            particle.volume,
-            input.mass[i],
-        );
+        let (air_i, p_i, mass_i) = (phase_i.air, phase_i.pressure, phase_i.mass);
+        let (rho_i, volume_i) = (particle.density, particle.volume);
         let pairs = water.pair_lanes(input, particle, x_i, js);
         let last = js[0].max(js[1]).max(js[2]).max(js[3]);
         assert!(
