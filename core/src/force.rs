@@ -19,7 +19,11 @@
 //!
 //! Both give bitwise the same result on any number of threads (they differ from each other
 //! by the rounding of a different summation order). Fluid–wall pairs are gathered from the
-//! fluid side in both. The pass is monomorphised over the kernel and the two pair terms:
+//! fluid side in both.
+//!
+//! In the half-stencil sweep and the fluid–wall gather the candidates inside the support are
+//! compacted into batches and evaluated four pairs at a time ([`crate::lanes`]), with the
+//! arithmetic of the pairs one by one, so the batches change no bit of the result. The pass is monomorphised over the kernel and the two pair terms:
 //! [`ForceSpec::build`] turns a run-time choice into one concrete loop.
 
 use crate::kernel::{Kernel, KernelEval};
@@ -815,9 +819,10 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         } else {
             None
         };
+        let mu = pairs.mu.abs();
         for k in 0..LANES {
             sums.neighbours += 1;
-            sums.max_mu = sums.max_mu.max(pairs.mu.abs().lane(k));
+            sums.max_mu = sums.max_mu.max(mu.lane(k));
             sums.density_rate += density_rate.lane(k);
             sums.acceleration -= pressure_force.lane(k);
             if let Some(friction) = &friction {

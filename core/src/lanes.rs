@@ -370,12 +370,6 @@ impl<V: Vector> VLanes<V> {
         V::from_fn(|axis| self.axes[axis].lane(k))
     }
 
-    /// The lanes of one axis.
-    #[inline(always)]
-    pub fn axis(&self, axis: usize) -> F64s {
-        self.axes[axis]
-    }
-
     #[inline(always)]
     fn map_axes(self, mut f: impl FnMut(usize, F64s) -> F64s) -> Self {
         let mut axes = self.axes;
