@@ -205,7 +205,8 @@ fn report_outcome(result: Result<PathBuf, CliError>) -> ExitCode {
     }
 }
 
-/// Exit code of `ressac stability` when a case fails its criterion.
+/// Exit code of `ressac stability` when a case fails its criterion (and of `ressac
+/// validate` when a case of its stability section does).
 const STABILITY_FAILED_EXIT: u8 = 1;
 
 /// Exit code of a run stopped by SIGINT or SIGTERM (128 + SIGINT, as shells report it).
@@ -373,7 +374,18 @@ fn main() -> ExitCode {
                 &mut update,
             );
             display.finish();
-            report_outcome(result)
+            match result {
+                Ok(outcome) if !outcome.stability_failed.is_empty() => {
+                    println!("report: {}", outcome.report.display());
+                    eprintln!(
+                        "error: {} stability case(s) of the report failed their criterion: {}",
+                        outcome.stability_failed.len(),
+                        outcome.stability_failed.join(", ")
+                    );
+                    ExitCode::from(STABILITY_FAILED_EXIT)
+                }
+                other => report_outcome(other.map(|outcome| outcome.report)),
+            }
         }
         Command::Run {
             scene,

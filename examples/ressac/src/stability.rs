@@ -1167,16 +1167,23 @@ pub fn stability(
 }
 
 /// Runs `list` into sub-folders of `out` and returns the Markdown table of verdicts (with
-/// its legend). `out/stability.md` holds it after every case.
+/// its legend) and the names of the cases that failed their criterion. `out/stability.md`
+/// holds the table after every case.
 pub fn run_cases(
     list: &[StabilityCase],
     out: &Path,
     reuse: bool,
     on_start: &mut dyn FnMut(usize, usize, &str),
     progress: &mut (dyn FnMut(f64, f64) + Send),
-) -> Result<String, CliError> {
+) -> Result<(String, Vec<String>), CliError> {
     let title = "# Ressac stability cases\n\n";
-    Ok(run_suite(list, out, reuse, title, on_start, progress)?.0)
+    let (table, verdicts) = run_suite(list, out, reuse, title, on_start, progress)?;
+    let failed = verdicts
+        .into_iter()
+        .filter(|(_, verdict)| !verdict.pass)
+        .map(|(name, _)| name)
+        .collect();
+    Ok((table, failed))
 }
 
 /// `list` with each reference case a check reads placed before the first case that reads

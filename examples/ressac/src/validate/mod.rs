@@ -391,6 +391,16 @@ impl ValidateOptions {
     }
 }
 
+/// What `ressac validate` produced.
+#[derive(Clone, Debug)]
+pub struct ValidationOutcome {
+    /// `out/report.md`.
+    pub report: PathBuf,
+    /// The stability cases of the report that failed their criterion (empty when they all
+    /// pass or the section was not run).
+    pub stability_failed: Vec<String>,
+}
+
 /// Runs the matrix into `out` and writes `out/report.md`. `on_start(k, n, name)` and
 /// `progress(t, end)` drive progress bars.
 pub fn validate(
@@ -398,7 +408,7 @@ pub fn validate(
     out: &Path,
     on_start: &mut dyn FnMut(usize, usize, &str),
     progress: &mut (dyn FnMut(f64, f64) + Send),
-) -> Result<PathBuf, CliError> {
+) -> Result<ValidationOutcome, CliError> {
     create_output_dir(out)?;
     let mut specs = matrix(options.mode);
     if let Some(threads) = options.threads {
@@ -441,17 +451,22 @@ pub fn validate(
         None
     };
     let total = started.elapsed().as_secs_f64();
-    report::write(options, out, &results, stability_table.as_deref(), total)
+    let (table, stability_failed) = stability_table.unzip();
+    let report = report::write(options, out, &results, table.as_deref(), total)?;
+    Ok(ValidationOutcome {
+        report,
+        stability_failed: stability_failed.unwrap_or_default(),
+    })
 }
 
 /// Runs the stability cases of the report (a short subset in quick mode) into
-/// `out/stability` and returns their table.
+/// `out/stability` and returns their table and the cases that failed.
 fn stability_section(
     options: &ValidateOptions,
     out: &Path,
     on_case: &mut dyn FnMut(usize, usize, &str),
     progress: &mut (dyn FnMut(f64, f64) + Send),
-) -> Result<String, CliError> {
+) -> Result<(String, Vec<String>), CliError> {
     use crate::stability::{cases, run_cases, QUICK_REPORT_CASES};
     let quick = options.mode == Mode::Quick;
     let list: Vec<_> = cases(quick)
