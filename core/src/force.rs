@@ -161,16 +161,6 @@ pub(crate) unsafe fn gather_lanes(field: &[f64], js: [usize; LANES]) -> F64s {
     F64s::from_fn(|k| unsafe { *field.get_unchecked(js[k]) })
 }
 
-/// Lane k is the vector `field[js[k]]`.
-///
-/// # Safety
-/// Every index of `js` is below `field.len()`.
-#[inline(always)]
-pub(crate) unsafe fn gather_vector_lanes<V: Vector>(field: &[V], js: [usize; LANES]) -> VLanes<V> {
-    // SAFETY: the caller guarantees the indices.
-    VLanes::from_vectors(|k| unsafe { *field.get_unchecked(js[k]) })
-}
-
 /// How many of `len` items go through the lanes: whole groups of LANES where the lanes are
 /// vector registers, none elsewhere.
 #[inline(always)]
@@ -181,6 +171,34 @@ pub(crate) fn lane_part(len: usize) -> usize {
         0
     }
 }
+
+/// For each mask of LANES comparisons (bit k: lane k inside), the lanes that are set, in
+/// order, then the others: the candidates of a group that a scan keeps.
+const COMPACTED_LANES: [[u32; LANES]; 1 << LANES] = {
+    let mut table = [[0u32; LANES]; 1 << LANES];
+    let mut mask = 0;
+    while mask < (1 << LANES) {
+        let mut slot = 0;
+        let mut lane = 0;
+        while lane < LANES {
+            if mask & (1 << lane) != 0 {
+                table[mask][slot] = lane as u32;
+                slot += 1;
+            }
+            lane += 1;
+        }
+        let mut lane = 0;
+        while lane < LANES {
+            if mask & (1 << lane) == 0 {
+                table[mask][slot] = lane as u32;
+                slot += 1;
+            }
+            lane += 1;
+        }
+        mask += 1;
+    }
+    table
+};
 
 /// Appends to `batch[*count..]` the particles of `range` within `r2_max` of `x_i`, their
 /// distances computed LANES at a time (the candidates of a cell row are contiguous), and
@@ -202,12 +220,15 @@ pub(crate) fn scan_candidates<V: Vector>(
     let (grouped, rest) = positions[range.clone()].split_at(lane_part(range.len()));
     let mut j = range.start;
     for group in grouped.chunks_exact(LANES) {
-        let offsets = x_lanes.minus(VLanes::from_vectors(|k| group[k]));
+        let offsets = x_lanes.minus(VLanes::load(group));
         let inside = offsets.dot(offsets).lt(radius_lanes).bits();
+        // All LANES slots are written (the batch has LANES spare), the inside ones first.
+        let compacted = &COMPACTED_LANES[inside as usize];
+        let slots = &mut batch[*count..*count + LANES];
         for k in 0..LANES {
-            batch[*count] = (j + k) as u32;
-            *count += ((inside >> k) & 1) as usize;
+            slots[k] = j as u32 + compacted[k];
         }
+        *count += inside.count_ones() as usize;
         j += LANES;
         if *count >= PAIR_BATCH {
             flush(&batch[..*count]);
@@ -517,6 +538,62 @@ struct Sums<V: Vector> {
     neighbours: u32,
 }
 
+/// Particle i's sums over the pairs it evaluates in lanes: one partial sum per lane, kept
+/// in registers while i's batches are evaluated (adding each pair to one scalar sum chains
+/// every addition on the one before), and folded into i's [`Sums`] when i's pairs are
+/// done, in a fixed order ([`F64s::sum_lanes`]): the same bits on any thread count.
+#[derive(Clone, Copy)]
+pub(crate) struct LaneSums<V: Vector> {
+    pub(crate) acceleration: VLanes<V>,
+    pub(crate) density_rate: F64s,
+    pub(crate) max_mu: F64s,
+    pub(crate) pairs: u32,
+}
+
+impl<V: Vector> LaneSums<V> {
+    #[inline(always)]
+    pub(crate) fn zero() -> Self {
+        Self {
+            acceleration: VLanes::zero(),
+            density_rate: F64s::splat(0.0),
+            max_mu: F64s::splat(0.0),
+            pairs: 0,
+        }
+    }
+
+    /// Adds LANES pairs' shares.
+    #[inline(always)]
+    pub(crate) fn add(&mut self, acceleration: VLanes<V>, density_rate: F64s, mu: F64s) {
+        self.acceleration = self.acceleration.plus(acceleration);
+        self.density_rate += density_rate;
+        self.max_mu = self.max_mu.max(mu);
+        self.pairs += LANES as u32;
+    }
+
+    /// The lanes' sums added together: (dv/dt, dρ/dt, largest μ, pairs).
+    #[inline(always)]
+    pub(crate) fn folded(&self) -> (V, f64, f64, u32) {
+        (
+            self.acceleration.sum_lanes(),
+            self.density_rate.sum_lanes(),
+            self.max_mu.max_lanes(),
+            self.pairs,
+        )
+    }
+}
+
+impl<V: Vector> Sums<V> {
+    /// Adds the lanes' sums (after the pairs evaluated one by one).
+    #[inline(always)]
+    fn absorb(&mut self, lanes: &LaneSums<V>) {
+        let (acceleration, density_rate, max_mu, pairs) = lanes.folded();
+        self.acceleration += acceleration;
+        self.density_rate += density_rate;
+        self.max_mu = self.max_mu.max(max_mu);
+        self.neighbours += pairs;
+    }
+}
+
 impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
     /// Adds the pair (i, j) to the sums of i; `FLUID` tells whether j is a fluid particle
     /// (a constant, so each neighbour loop is compiled without the other set's branches).
@@ -656,6 +733,7 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
             }
         };
         if input.boundary_in_sums {
+            let mut lanes = LaneSums::zero();
             let mut batch = [0u32; PAIR_BATCH + LANES];
             let mut count = 0usize;
             input
@@ -668,10 +746,16 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
                         r2_max,
                         &mut batch,
                         &mut count,
-                        |full| self.evaluate_wall_batch(input, &particle, x_i, full, &mut sums),
+                        |full| {
+                            self.evaluate_wall_batch(
+                                input, &particle, x_i, full, &mut sums, &mut lanes,
+                            )
+                        },
                     );
                 });
-            self.evaluate_wall_batch(input, &particle, x_i, &batch[..count], &mut sums);
+            let last = &batch[..count];
+            self.evaluate_wall_batch(input, &particle, x_i, last, &mut sums, &mut lanes);
+            sums.absorb(&lanes);
         }
         let acceleration = sums.acceleration + input.body_acceleration;
         let stats = PassStats {
@@ -760,8 +844,8 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         unsafe { shared.add(j, force * -mass_i, mass_i * divergence - flux * i.volume, 1) };
     }
 
-    /// Adds the wall pairs (i, j) of a batch to i's sums: LANES at a time, the rest one by
-    /// one ([`FusedPass::add_pair`] for a wall j; the same bits either way).
+    /// Adds the wall pairs (i, j) of a batch to i's sums: LANES at a time into its lane sums,
+    /// the rest one by one ([`FusedPass::add_pair`] for a wall j).
     #[inline(always)]
     fn evaluate_wall_batch<V: Vector>(
         &self,
@@ -770,6 +854,7 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         x_i: V,
         batch: &[u32],
         sums: &mut Sums<V>,
+        lanes: &mut LaneSums<V>,
     ) where
         Vis: ViscosityTerm<V>,
         Diff: DiffusionTerm<V>,
@@ -777,7 +862,7 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         let (grouped, rest) = batch.split_at(lane_part(batch.len()));
         for group in grouped.chunks_exact(LANES) {
             let js: [usize; LANES] = std::array::from_fn(|k| group[k] as usize);
-            self.add_wall_pairs_lanes(input, particle, x_i, sums, js);
+            self.add_wall_pairs_lanes(input, particle, x_i, lanes, js);
         }
         for &j in rest {
             let j = j as usize;
@@ -787,15 +872,15 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         }
     }
 
-    /// [`FusedPass::add_pair`] for the wall pairs (i, j_k) of a batch: the same terms in the
-    /// same order, added to i's sums in the batch's order.
+    /// [`FusedPass::add_pair`] for the wall pairs (i, j_k) of a batch: the same terms, added
+    /// to i's lane sums.
     #[inline(always)]
     fn add_wall_pairs_lanes<V: Vector>(
         &self,
         input: &PassInput<V>,
         i: &PairContext<V>,
         x_i: V,
-        sums: &mut Sums<V>,
+        lanes: &mut LaneSums<V>,
         js: [usize; LANES],
     ) where
         Vis: ViscosityTerm<V>,
@@ -819,16 +904,11 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         } else {
             None
         };
-        let mu = pairs.mu.abs();
-        for k in 0..LANES {
-            sums.neighbours += 1;
-            sums.max_mu = sums.max_mu.max(mu.lane(k));
-            sums.density_rate += density_rate.lane(k);
-            sums.acceleration -= pressure_force.lane(k);
-            if let Some(friction) = &friction {
-                sums.acceleration += friction.lane(k);
-            }
-        }
+        let acceleration = match friction {
+            Some(friction) => friction.minus(pressure_force),
+            None => VLanes::zero().minus(pressure_force),
+        };
+        lanes.add(acceleration, density_rate, pairs.mu.abs());
     }
 
     /// [`FusedPass::wall_friction_acceleration`] for the wall pairs of a batch.
@@ -853,8 +933,7 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
                 last < input.viscous_velocity.len(),
                 "wall batch outside the walls"
             );
-            // SAFETY: checked just above.
-            let v_wall = unsafe { gather_vector_lanes(input.viscous_velocity, walls) };
+            let v_wall = VLanes::gather(input.viscous_velocity, walls);
             let relative_velocity = VLanes::splat(i.velocity).minus(v_wall);
             PairLanes {
                 relative_velocity,
@@ -904,8 +983,7 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         );
         // SAFETY: the indices are checked against every field just above.
         let gather = |field: &[f64]| unsafe { gather_lanes(field, js) };
-        // SAFETY: as for `gather`.
-        let gather_vectors = |field: &[V]| unsafe { gather_vector_lanes(field, js) };
+        let gather_vectors = |field: &[V]| VLanes::gather(field, js);
         let offset = VLanes::splat(x_i).minus(gather_vectors(input.position));
         let r2 = offset.dot(offset);
         let gradient = offset.scale(self.kernel.gradient_factor_lanes(r2.sqrt()));
@@ -934,9 +1012,8 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
     }
 
     /// [`FusedPass::add_symmetric_pair`] for the pairs (i, j_k) of a batch ([`crate::lanes`]):
-    /// the same terms evaluated lane by lane in the same order, then i's shares added to
-    /// `sums` and j's to `shared` in the order of the batch, so the sums get the bits of the
-    /// pairs one by one.
+    /// the same terms evaluated lane by lane in the same order; i's shares go to its lane
+    /// sums, j's to `shared` in the order of the batch.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn add_symmetric_pairs_lanes<V: Vector>(
@@ -945,7 +1022,7 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         i: &PairContext<V>,
         x_i: V,
         mass_i: f64,
-        sums: &mut Sums<V>,
+        lanes: &mut LaneSums<V>,
         shared: &SharedSums<V>,
         js: [usize; LANES],
     ) where
@@ -966,11 +1043,8 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         let density_rate_i = mass_j * divergence + flux * (mass_j * pairs.inverse_density_j);
         let acceleration_j = force.scale(F64s::splat(-mass_i));
         let density_rate_j = mass_i * divergence - flux * i.volume;
+        lanes.add(acceleration_i, density_rate_i, signal);
         for (k, &j) in js.iter().enumerate() {
-            sums.max_mu = sums.max_mu.max(signal.lane(k));
-            sums.neighbours += 1;
-            sums.acceleration += acceleration_i.lane(k);
-            sums.density_rate += density_rate_i.lane(k);
             // SAFETY: as in `add_symmetric_pair`.
             unsafe { shared.add(j, acceleration_j.lane(k), density_rate_j.lane(k), 1) };
         }
@@ -1022,6 +1096,7 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
             neighbours: 0,
         };
         // The candidates inside the support are first compacted into a batch, then evaluated.
+        let mut lanes = LaneSums::zero();
         let mut batch = [0u32; PAIR_BATCH + LANES];
         let mut count = 0usize;
         for range in std::iter::once(own).chain(ahead.iter().cloned()) {
@@ -1032,19 +1107,24 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
                 r2_max,
                 &mut batch,
                 &mut count,
-                |full| self.evaluate_batch(input, shared, &particle, x_i, full, &mut sums),
+                |full| {
+                    self.evaluate_batch(input, shared, &particle, x_i, full, &mut sums, &mut lanes)
+                },
             );
         }
-        self.evaluate_batch(input, shared, &particle, x_i, &batch[..count], &mut sums);
+        let last = &batch[..count];
+        self.evaluate_batch(input, shared, &particle, x_i, last, &mut sums, &mut lanes);
+        sums.absorb(&lanes);
         // SAFETY: i lies in the block, which only this task writes in this phase.
         unsafe { shared.add(i, sums.acceleration, sums.density_rate, sums.neighbours) };
         sums.max_mu
     }
 
     /// Evaluates the pairs (i, j) of a batch of candidates inside the support: LANES pairs
-    /// at a time, the rest one by one (the same arithmetic in the same order, so the same
-    /// bits either way).
+    /// at a time into i's lane sums, the rest one by one into `sums` (the same arithmetic
+    /// per pair either way).
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn evaluate_batch<V: Vector>(
         &self,
         input: &PassInput<V>,
@@ -1053,6 +1133,7 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         x_i: V,
         batch: &[u32],
         sums: &mut Sums<V>,
+        lanes: &mut LaneSums<V>,
     ) where
         Vis: ViscosityTerm<V>,
         Diff: DiffusionTerm<V>,
@@ -1061,7 +1142,7 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         let (grouped, rest) = batch.split_at(lane_part(batch.len()));
         for group in grouped.chunks_exact(LANES) {
             let js: [usize; LANES] = std::array::from_fn(|k| group[k] as usize);
-            self.add_symmetric_pairs_lanes(input, particle, x_i, mass_i, sums, shared, js);
+            self.add_symmetric_pairs_lanes(input, particle, x_i, mass_i, lanes, shared, js);
         }
         for &j in rest {
             let j = j as usize;

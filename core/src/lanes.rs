@@ -89,6 +89,20 @@ impl F64s {
         Self(backend::max(self.0, other.0))
     }
 
+    /// The sum of the lanes, in a fixed order: (lane 0 + lane 1) + (lane 2 + lane 3).
+    #[inline(always)]
+    pub fn sum_lanes(self) -> f64 {
+        let [a, b, c, d] = self.to_array();
+        (a + b) + (c + d)
+    }
+
+    /// The largest lane (by `f64::max`, so NaN lanes are passed over).
+    #[inline(always)]
+    pub fn max_lanes(self) -> f64 {
+        let [a, b, c, d] = self.to_array();
+        a.max(b).max(c.max(d))
+    }
+
     /// Lane-wise `self < other`.
     #[inline(always)]
     pub fn lt(self, other: Self) -> Mask {
@@ -168,6 +182,36 @@ mod avx {
     use std::arch::x86_64::*;
 
     pub(super) type Lanes = __m256d;
+
+    /// The x and y lanes of the 2D vectors `(xy[2 j_k], xy[2 j_k + 1])`: four 128-bit loads
+    /// and a transpose instead of eight scalar loads.
+    #[inline(always)]
+    pub(super) fn gather_xy(xy: &[f64], js: [usize; 4]) -> [Lanes; 2] {
+        let last = js[0].max(js[1]).max(js[2]).max(js[3]);
+        assert!(2 * last + 1 < xy.len(), "2D gather outside the field");
+        // SAFETY: every load reads xy[2 j], xy[2 j + 1] with 2 j + 1 < len (checked above);
+        // the build enables AVX.
+        unsafe {
+            let load = |j: usize| _mm_loadu_pd(xy.as_ptr().add(2 * j));
+            let even = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(load(js[0])), load(js[2]));
+            let odd = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(load(js[1])), load(js[3]));
+            [_mm256_unpacklo_pd(even, odd), _mm256_unpackhi_pd(even, odd)]
+        }
+    }
+
+    /// The x and y lanes of four consecutive 2D vectors `xy[0..8]`.
+    #[inline(always)]
+    pub(super) fn load_xy(xy: &[f64]) -> [Lanes; 2] {
+        assert!(xy.len() >= 8, "2D load outside the field");
+        // SAFETY: two unaligned 256-bit loads of xy[0..8] (checked above); AVX is enabled.
+        unsafe {
+            let low = _mm256_loadu_pd(xy.as_ptr());
+            let high = _mm256_loadu_pd(xy.as_ptr().add(4));
+            let even = _mm256_permute2f128_pd::<0x20>(low, high);
+            let odd = _mm256_permute2f128_pd::<0x31>(low, high);
+            [_mm256_unpacklo_pd(even, odd), _mm256_unpackhi_pd(even, odd)]
+        }
+    }
 
     #[inline(always)]
     pub(super) fn splat(value: f64) -> Lanes {
@@ -358,6 +402,60 @@ impl<V: Vector> VLanes<V> {
         }
     }
 
+    /// Lane k is the vector `field[js[k]]`.
+    ///
+    /// # Panics
+    /// If an index is outside `field`.
+    #[inline(always)]
+    pub fn gather(field: &[V], js: [usize; LANES]) -> Self {
+        #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+        if V::DIM == 2 && std::mem::size_of::<V>() == 16 {
+            // A 2D vector is its x then its y (`Vector::component`, checked in the tests).
+            let [x, y] = backend::gather_xy(bytemuck::cast_slice(field), js);
+            return Self::from_axes([F64s(x), F64s(y), F64s::splat(0.0)]);
+        }
+        let last = js[0].max(js[1]).max(js[2]).max(js[3]);
+        assert!(last < field.len(), "gather outside the field");
+        Self::from_vectors(|k| field[js[k]])
+    }
+
+    /// Lane k is the vector `group[k]` of LANES consecutive vectors.
+    ///
+    /// # Panics
+    /// If `group` holds fewer than LANES vectors.
+    #[inline(always)]
+    pub fn load(group: &[V]) -> Self {
+        #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+        if V::DIM == 2 && std::mem::size_of::<V>() == 16 {
+            let [x, y] = backend::load_xy(bytemuck::cast_slice(&group[..LANES]));
+            return Self::from_axes([F64s(x), F64s(y), F64s::splat(0.0)]);
+        }
+        Self::from_vectors(|k| group[k])
+    }
+
+    #[inline(always)]
+    fn from_axes(axes: [F64s; 3]) -> Self {
+        Self {
+            axes,
+            dimension: PhantomData,
+        }
+    }
+
+    /// Every lane the zero vector.
+    #[inline(always)]
+    pub fn zero() -> Self {
+        Self {
+            axes: [F64s::splat(0.0); 3],
+            dimension: PhantomData,
+        }
+    }
+
+    /// The sum of the lanes' vectors, axis by axis in the order of [`F64s::sum_lanes`].
+    #[inline(always)]
+    pub fn sum_lanes(&self) -> V {
+        V::from_fn(|axis| self.axes[axis].sum_lanes())
+    }
+
     /// Every lane the vector `v`.
     #[inline(always)]
     pub fn splat(v: V) -> Self {
@@ -435,6 +533,38 @@ mod tests {
                 x.gt(y).select(x, y).lane(k),
                 if a[k] > b[k] { a[k] } else { b[k] }
             );
+        }
+        assert_eq!(x.sum_lanes(), (a[0] + a[1]) + (a[2] + a[3]));
+        assert_eq!(y.max_lanes(), 3.0);
+        let with_nan = F64s::from_array([1.0, f64::NAN, 4.0, -2.0]);
+        assert_eq!(with_nan.max_lanes(), 4.0);
+        let vectors = VLanes::<DVec3>::from_vectors(|k| DVec3::new(a[k], b[k], 1.0));
+        assert_eq!(
+            vectors.sum_lanes(),
+            DVec3::new(x.sum_lanes(), y.sum_lanes(), 4.0)
+        );
+        assert_eq!(VLanes::<DVec3>::zero().sum_lanes(), DVec3::ZERO);
+    }
+
+    /// The gathers and loads give each lane its vector, in 2D (transposed loads under AVX)
+    /// and in 3D.
+    #[test]
+    fn gathers_and_loads_give_each_lane_its_vector() {
+        use glam::DVec2;
+        let planar: Vec<DVec2> = (0..9)
+            .map(|k| DVec2::new(k as f64, -0.5 * k as f64))
+            .collect();
+        let spatial: Vec<DVec3> = planar.iter().map(|v| v.extend(1.0 + v.x)).collect();
+        let js = [7, 0, 8, 3];
+        let gathered = VLanes::gather(&planar, js);
+        let loaded = VLanes::load(&planar[5..]);
+        let gathered_3d = VLanes::gather(&spatial, js);
+        let loaded_3d = VLanes::load(&spatial[5..]);
+        for k in 0..LANES {
+            assert_eq!(gathered.lane(k), planar[js[k]]);
+            assert_eq!(loaded.lane(k), planar[5 + k]);
+            assert_eq!(gathered_3d.lane(k), spatial[js[k]]);
+            assert_eq!(loaded_3d.lane(k), spatial[5 + k]);
         }
     }
 

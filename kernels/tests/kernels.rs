@@ -162,6 +162,43 @@ fn shape_derivative_over_q_matches_the_derivative_for_every_kernel() {
     check("QuinticSpline", QuinticSpline);
 }
 
+/// The lane forms of `f'(q)/q` and of the gradient factor (four distances at a time) give
+/// the scalar forms' bits for every kernel, inside the support, on its edge and beyond it.
+#[test]
+fn lane_forms_give_the_scalar_bits_for_every_kernel() {
+    use ressac_core::lanes::{F64s, LANES};
+    fn check<K: Kernel>(name: &str, k: K) {
+        let s = k.support();
+        let eval = KernelEval::new(k, 0.013, 2);
+        for i in 0..100 {
+            let q = F64s::from_fn(|lane| (s + 0.3) * (4 * i + lane) as f64 / 400.0);
+            let r = q * 0.013;
+            let over_q = k.shape_derivative_over_q_lanes(q);
+            let factor = eval.gradient_factor_lanes(r);
+            for lane in 0..LANES {
+                let (q, r) = (q.lane(lane), r.lane(lane));
+                if q > 0.0 {
+                    let scalar = k.shape_derivative_over_q(q);
+                    assert_eq!(
+                        over_q.lane(lane).to_bits(),
+                        scalar.to_bits(),
+                        "{name} f'/q({q})"
+                    );
+                }
+                let scalar = eval.gradient_factor(r);
+                assert_eq!(
+                    factor.lane(lane).to_bits(),
+                    scalar.to_bits(),
+                    "{name} F({r})"
+                );
+            }
+        }
+    }
+    check("CubicSpline", CubicSpline);
+    check("WendlandC2", WendlandC2);
+    check("QuinticSpline", QuinticSpline);
+}
+
 /// The lattice sums at the centre particle i of a finite 3D cubic block of particles of
 /// spacing dx, through the pair loop's [`KernelEval`] (value and gradient factor, `DVec3`
 /// positions): `Σ V_j W_ij`, `Σ V_j ∇_i W_ij` and `Σ V_j (x_j − x_i) ⊗ ∇_j W_ij` (with
