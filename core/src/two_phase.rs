@@ -29,11 +29,11 @@
 //! phases; the scene checks refuse the others.
 
 use crate::force::{
-    gather_lanes, half_stencil_pass, lane_part, scan_candidates, FusedPass, LaneSums, PairContext,
+    gather_lanes, half_stencil_pass, lane_part, scan_candidates, FusedPass, PairContext,
     PairTraversal, PassInput, PassOutput, PassStats, SharedSums, MAX_CHUNK, MIN_CHUNK, PAIR_BATCH,
 };
 use crate::kernel::Kernel;
-use crate::lanes::{F64s, VLanes, LANES};
+use crate::lanes::{F64s, LANES};
 use crate::neighbours::{CellBlock, ParticleSet};
 use crate::pair_terms::{DiffusionTerm, ViscosityTerm};
 use crate::particles::AIR_BODY;
@@ -97,39 +97,6 @@ struct TwoPhaseSums<V: Vector> {
     diffusion: f64,
     max_mu: f64,
     neighbours: u32,
-}
-
-/// [`TwoPhaseSums`] over the wall pairs evaluated in lanes: one partial sum per lane, folded
-/// in a fixed order when i's wall pairs are done (as [`LaneSums`]).
-struct TwoPhaseWallLanes<V: Vector> {
-    pressure_force: VLanes<V>,
-    viscous: VLanes<V>,
-    divergence: F64s,
-    max_mu: F64s,
-    pairs: u32,
-}
-
-impl<V: Vector> TwoPhaseWallLanes<V> {
-    #[inline(always)]
-    fn zero() -> Self {
-        Self {
-            pressure_force: VLanes::zero(),
-            viscous: VLanes::zero(),
-            divergence: F64s::splat(0.0),
-            max_mu: F64s::splat(0.0),
-            pairs: 0,
-        }
-    }
-
-    /// Adds the lanes' sums to `sums` (after the pairs evaluated one by one).
-    #[inline(always)]
-    fn fold_into(&self, sums: &mut TwoPhaseSums<V>) {
-        sums.pressure_force += self.pressure_force.sum_lanes();
-        sums.viscous += self.viscous.sum_lanes();
-        sums.divergence += self.divergence.sum_lanes();
-        sums.max_mu = sums.max_mu.max(self.max_mu.max_lanes());
-        sums.neighbours += self.pairs;
-    }
 }
 
 /// What the two-phase pairs of fluid particle i read about i beyond its [`PairContext`],
@@ -267,7 +234,6 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         let water = &self.water;
         let x_i = input.position[i];
         let r2_max = water.kernel.radius_squared;
-        let mut lanes = TwoPhaseWallLanes::zero();
         let mut batch = [0u32; PAIR_BATCH + LANES];
         let mut count = 0usize;
         input
@@ -280,15 +246,13 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
                     r2_max,
                     &mut batch,
                     &mut count,
-                    |full| self.wall_batch(input, particle, x_i, full, sums, &mut lanes),
+                    |full| self.wall_batch(input, particle, x_i, full, sums),
                 );
             });
-        self.wall_batch(input, particle, x_i, &batch[..count], sums, &mut lanes);
-        lanes.fold_into(sums);
+        self.wall_batch(input, particle, x_i, &batch[..count], sums);
     }
 
-    /// The wall pairs (i, j) of a batch: LANES at a time into i's lane sums, the rest one by
-    /// one into `sums`.
+    /// The wall pairs (i, j) of a batch: LANES at a time, the rest one by one.
     #[inline(always)]
     fn wall_batch<V: Vector>(
         &self,
@@ -297,7 +261,6 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         x_i: V,
         batch: &[u32],
         sums: &mut TwoPhaseSums<V>,
-        lanes: &mut TwoPhaseWallLanes<V>,
     ) where
         Vis: ViscosityTerm<V>,
     {
@@ -306,7 +269,7 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         let (grouped, rest) = batch.split_at(lane_part(batch.len()));
         for group in grouped.chunks_exact(LANES) {
             let js: [usize; LANES] = std::array::from_fn(|k| group[k] as usize);
-            self.wall_pairs_lanes(input, particle, x_i, js, lanes);
+            self.wall_pairs_lanes(input, particle, x_i, js, sums);
         }
         for &j in rest {
             let j = j as usize;
@@ -326,7 +289,7 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
     }
 
     /// The wall pairs (i, j_k) of a batch in lanes: the arithmetic of the scalar remainder
-    /// of [`TwoPhasePass::wall_batch`], added to i's lane sums.
+    /// of [`TwoPhasePass::wall_batch`], added to the sums in the batch's order.
     #[inline(always)]
     fn wall_pairs_lanes<V: Vector>(
         &self,
@@ -334,7 +297,7 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         particle: &PairContext<V>,
         x_i: V,
         js: [usize; LANES],
-        lanes: &mut TwoPhaseWallLanes<V>,
+        sums: &mut TwoPhaseSums<V>,
     ) where
         Vis: ViscosityTerm<V>,
     {
@@ -357,13 +320,20 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         let volume_j = pairs.mass_j * pairs.inverse_density_j;
         let divergence = volume_j * pairs.relative_velocity.dot(pairs.gradient);
         let pressure_force = pairs.gradient.scale(volume_j * pressure_sum);
-        lanes.pairs += LANES as u32;
-        lanes.max_mu = lanes.max_mu.max(pairs.mu.abs());
-        lanes.divergence += divergence;
-        lanes.pressure_force = lanes.pressure_force.plus(pressure_force);
-        if input.wall_viscosity {
-            let friction = water.wall_friction_lanes(input, particle, js, &pairs);
-            lanes.viscous = lanes.viscous.plus(friction);
+        let mu = pairs.mu.abs();
+        let friction = if input.wall_viscosity {
+            Some(water.wall_friction_lanes(input, particle, js, &pairs))
+        } else {
+            None
+        };
+        for k in 0..LANES {
+            sums.neighbours += 1;
+            sums.max_mu = sums.max_mu.max(mu.lane(k));
+            sums.divergence += divergence.lane(k);
+            sums.pressure_force += pressure_force.lane(k);
+            if let Some(friction) = &friction {
+                sums.viscous += friction.lane(k);
+            }
         }
     }
 
@@ -403,8 +373,7 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
                 max_signal: 0.0,
             };
             // The candidates inside the support are compacted into a batch, then evaluated
-            // LANES pairs at a time into i's lane sums, the rest one by one.
-            let mut lanes = LaneSums::zero();
+            // LANES pairs at a time (the same bits as one by one).
             let mut batch = [0u32; PAIR_BATCH + LANES];
             let mut count = 0usize;
             for range in std::iter::once(own).chain(ahead.iter().cloned()) {
@@ -416,19 +385,19 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
                     &mut batch,
                     &mut count,
                     |full| {
-                        let sums = (&mut sums, &mut lanes);
-                        self.sweep_batch(input, shared, &particle, &phase_i, x_i, full, sums)
+                        self.sweep_batch(input, shared, &particle, &phase_i, x_i, full, &mut sums)
                     },
                 );
             }
-            let last = &batch[..count];
-            let both = (&mut sums, &mut lanes);
-            self.sweep_batch(input, shared, &particle, &phase_i, x_i, last, both);
-            let (acceleration, density_rate, max_signal_lanes, pairs) = lanes.folded();
-            sums.acceleration += acceleration;
-            sums.density_rate += density_rate;
-            sums.max_signal = sums.max_signal.max(max_signal_lanes);
-            sums.neighbours += pairs;
+            self.sweep_batch(
+                input,
+                shared,
+                &particle,
+                &phase_i,
+                x_i,
+                &batch[..count],
+                &mut sums,
+            );
             max_signal = max_signal.max(sums.max_signal);
             // SAFETY: i lies in the block, which only this task writes in this phase.
             unsafe { shared.add(i, sums.acceleration, sums.density_rate, sums.neighbours) };
@@ -436,8 +405,8 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         max_signal
     }
 
-    /// The fluid pairs (i, j) of a batch of the half-stencil sweep: LANES at a time into i's
-    /// lane sums, the rest one by one into `sums`.
+    /// The fluid pairs (i, j) of a batch of the half-stencil sweep: LANES at a time, the
+    /// rest one by one.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn sweep_batch<V: Vector>(
@@ -448,7 +417,7 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         phase_i: &SweepParticle,
         x_i: V,
         batch: &[u32],
-        (sums, lanes): (&mut SweepSums<V>, &mut LaneSums<V>),
+        sums: &mut SweepSums<V>,
     ) where
         Vis: ViscosityTerm<V>,
         Diff: DiffusionTerm<V>,
@@ -456,7 +425,7 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         let (grouped, rest) = batch.split_at(lane_part(batch.len()));
         for group in grouped.chunks_exact(LANES) {
             let js: [usize; LANES] = std::array::from_fn(|k| group[k] as usize);
-            self.sweep_pairs_lanes(input, shared, particle, phase_i, x_i, js, lanes);
+            self.sweep_pairs_lanes(input, shared, particle, phase_i, x_i, js, sums);
         }
         for &j in rest {
             self.sweep_pair(input, shared, particle, phase_i, x_i, j as usize, sums);
@@ -510,7 +479,7 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
     }
 
     /// [`TwoPhasePass::sweep_pair`] for the pairs (i, j_k) of a batch: the same arithmetic
-    /// lane by lane; i's shares go to its lane sums, j's to `shared` in the batch's order.
+    /// lane by lane, the shares added in the batch's order.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn sweep_pairs_lanes<V: Vector>(
@@ -521,7 +490,7 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         phase_i: &SweepParticle,
         x_i: V,
         js: [usize; LANES],
-        lanes: &mut LaneSums<V>,
+        sums: &mut SweepSums<V>,
     ) where
         Vis: ViscosityTerm<V>,
         Diff: DiffusionTerm<V>,
@@ -553,24 +522,19 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         let flux = self.diffusion_of(air_i).density_flux_lanes(&pairs);
         let (flux_i, flux_j) = (flux * volume_j, flux * volume_i);
         let signal = F64s::splat(particle.sound_speed).max(pairs.sound_speed_j) + pairs.mu.abs();
-        // The density diffuses within a phase only.
-        // SAFETY: every j < body.len() (checked above).
-        let same_phase = F64s::from_fn(|k| {
-            let air_j = unsafe { *input.body.get_unchecked(js[k]) } == AIR_BODY;
-            if air_j == air_i {
-                1.0
-            } else {
-                0.0
-            }
-        })
-        .gt(F64s::splat(0.5));
-        let zero = F64s::splat(0.0);
-        let rate_i = rate_i + same_phase.select(flux_i, zero);
-        let rate_j = rate_j - same_phase.select(flux_j, zero);
-        lanes.add(acceleration_i, rate_i, signal);
         for (k, &j) in js.iter().enumerate() {
+            sums.acceleration += acceleration_i.lane(k);
+            sums.density_rate += rate_i.lane(k);
+            let mut rate_j = rate_j.lane(k);
+            // SAFETY: j < body.len() (checked above).
+            if (unsafe { *input.body.get_unchecked(j) } == AIR_BODY) == air_i {
+                sums.density_rate += flux_i.lane(k);
+                rate_j -= flux_j.lane(k);
+            }
+            sums.max_signal = sums.max_signal.max(signal.lane(k));
+            sums.neighbours += 1;
             // SAFETY: as in `sweep_pair`.
-            unsafe { shared.add(j, acceleration_j.lane(k), rate_j.lane(k), 1) };
+            unsafe { shared.add(j, acceleration_j.lane(k), rate_j, 1) };
         }
     }
 

@@ -157,9 +157,19 @@ fn kill_and_check(mut child: Child, dir: &Path, run_for: Duration) -> f64 {
     last
 }
 
+/// The run the reuse test kills after 1.2 s of gauge rows and then runs again to its end
+/// (about 5 s of one core).
 const SPH_KILLED: &[&str] = &[
     "resolution.spacing=0.0146",
-    "run.end_time=5.0",
+    "run.end_time=10.0",
+    "run.threads=1",
+];
+
+/// A run still going when it is killed after 2.5 s of gauge rows on any machine (the one
+/// above once ended within them).
+const SPH_KILLED_LATER: &[&str] = &[
+    "resolution.spacing=0.0146",
+    "run.end_time=60.0",
     "run.threads=1",
 ];
 
@@ -172,7 +182,7 @@ fn sigkill_leaves_whole_files_and_reuse_runs_the_scene_again() {
     std::fs::write(dir.join("spec.json"), spec.to_string()).unwrap();
     let child = start_run("dam_break.toml", SPH_KILLED, &dir);
     let last = kill_and_check(child, &dir, Duration::from_millis(1200));
-    assert!(last > 0.0 && last < 5.0, "gauges end at {last} s");
+    assert!(last > 0.0 && last < 10.0, "gauges end at {last} s");
     // A temporary file of a write the kill cut short, left for the next run to remove.
     std::fs::write(dir.join(".tmp-particles_00099.vtp"), "<?xml").unwrap();
     let scene_text = std::fs::read_to_string(scenes().join("dam_break.toml")).unwrap();
@@ -207,7 +217,7 @@ fn sigkill_leaves_whole_files_and_reuse_runs_the_scene_again() {
 #[test]
 fn sigkill_later_in_an_sph_run_leaves_whole_files() {
     let dir = temp_dir("sigkill-later");
-    let child = start_run("dam_break.toml", SPH_KILLED, &dir);
+    let child = start_run("dam_break.toml", SPH_KILLED_LATER, &dir);
     kill_and_check(child, &dir, Duration::from_millis(2500));
 }
 
