@@ -173,23 +173,14 @@ pub(crate) fn lane_part(len: usize) -> usize {
 }
 
 /// For each mask of LANES comparisons (bit k: lane k inside), the lanes that are set, in
-/// order, then the others: the candidates of a group that a scan keeps.
+/// order (the candidates of a group that a scan keeps), then zeros.
 const COMPACTED_LANES: [[u32; LANES]; 1 << LANES] = {
     let mut table = [[0u32; LANES]; 1 << LANES];
     let mut mask = 0;
     while mask < (1 << LANES) {
-        let mut slot = 0;
-        let mut lane = 0;
+        let (mut slot, mut lane) = (0, 0);
         while lane < LANES {
             if mask & (1 << lane) != 0 {
-                table[mask][slot] = lane as u32;
-                slot += 1;
-            }
-            lane += 1;
-        }
-        let mut lane = 0;
-        while lane < LANES {
-            if mask & (1 << lane) == 0 {
                 table[mask][slot] = lane as u32;
                 slot += 1;
             }
@@ -222,7 +213,8 @@ pub(crate) fn scan_candidates<V: Vector>(
     for group in grouped.chunks_exact(LANES) {
         let offsets = x_lanes.minus(VLanes::load(group));
         let inside = offsets.dot(offsets).lt(radius_lanes).bits();
-        // All LANES slots are written (the batch has LANES spare), the inside ones first.
+        // All LANES slots are written (the batch has LANES spare); the inside ones first,
+        // and only they are counted.
         let compacted = &COMPACTED_LANES[inside as usize];
         let slots = &mut batch[*count..*count + LANES];
         for k in 0..LANES {
@@ -543,16 +535,16 @@ struct Sums<V: Vector> {
 /// every addition on the one before), and folded into i's [`Sums`] when i's pairs are
 /// done, in a fixed order ([`F64s::sum_lanes`]): the same bits on any thread count.
 #[derive(Clone, Copy)]
-pub(crate) struct LaneSums<V: Vector> {
-    pub(crate) acceleration: VLanes<V>,
-    pub(crate) density_rate: F64s,
-    pub(crate) max_mu: F64s,
-    pub(crate) pairs: u32,
+struct LaneSums<V: Vector> {
+    acceleration: VLanes<V>,
+    density_rate: F64s,
+    max_mu: F64s,
+    pairs: u32,
 }
 
 impl<V: Vector> LaneSums<V> {
     #[inline(always)]
-    pub(crate) fn zero() -> Self {
+    fn zero() -> Self {
         Self {
             acceleration: VLanes::zero(),
             density_rate: F64s::splat(0.0),
@@ -563,34 +555,22 @@ impl<V: Vector> LaneSums<V> {
 
     /// Adds LANES pairs' shares.
     #[inline(always)]
-    pub(crate) fn add(&mut self, acceleration: VLanes<V>, density_rate: F64s, mu: F64s) {
+    fn add(&mut self, acceleration: VLanes<V>, density_rate: F64s, mu: F64s) {
         self.acceleration = self.acceleration.plus(acceleration);
         self.density_rate += density_rate;
         self.max_mu = self.max_mu.max(mu);
         self.pairs += LANES as u32;
     }
-
-    /// The lanes' sums added together: (dv/dt, dρ/dt, largest μ, pairs).
-    #[inline(always)]
-    pub(crate) fn folded(&self) -> (V, f64, f64, u32) {
-        (
-            self.acceleration.sum_lanes(),
-            self.density_rate.sum_lanes(),
-            self.max_mu.max_lanes(),
-            self.pairs,
-        )
-    }
 }
 
 impl<V: Vector> Sums<V> {
-    /// Adds the lanes' sums (after the pairs evaluated one by one).
+    /// Adds the lanes' sums, folded (after the pairs evaluated one by one).
     #[inline(always)]
     fn absorb(&mut self, lanes: &LaneSums<V>) {
-        let (acceleration, density_rate, max_mu, pairs) = lanes.folded();
-        self.acceleration += acceleration;
-        self.density_rate += density_rate;
-        self.max_mu = self.max_mu.max(max_mu);
-        self.neighbours += pairs;
+        self.acceleration += lanes.acceleration.sum_lanes();
+        self.density_rate += lanes.density_rate.sum_lanes();
+        self.max_mu = self.max_mu.max(lanes.max_mu.max_lanes());
+        self.neighbours += lanes.pairs;
     }
 }
 
@@ -928,11 +908,6 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         } else {
             let nf = input.fluid_count;
             let walls: [usize; LANES] = std::array::from_fn(|k| js[k] - nf);
-            let last = walls[0].max(walls[1]).max(walls[2]).max(walls[3]);
-            assert!(
-                last < input.viscous_velocity.len(),
-                "wall batch outside the walls"
-            );
             let v_wall = VLanes::gather(input.viscous_velocity, walls);
             let relative_velocity = VLanes::splat(i.velocity).minus(v_wall);
             PairLanes {
