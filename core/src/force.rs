@@ -23,7 +23,9 @@
 //!
 //! In the half-stencil sweep and the fluid–wall gather the candidates inside the support are
 //! compacted into batches and evaluated four pairs at a time ([`crate::lanes`]), with the
-//! arithmetic of the pairs one by one, so the batches change no bit of the result. The pass is monomorphised over the kernel and the two pair terms:
+//! arithmetic of the pairs one by one; a particle keeps one partial sum per lane and adds
+//! them up in a fixed order when its pairs are done. The pass is monomorphised over the
+//! kernel and the two pair terms:
 //! [`ForceSpec::build`] turns a run-time choice into one concrete loop.
 
 use crate::kernel::{Kernel, KernelEval};

@@ -8,9 +8,10 @@
 //! what it can.
 //!
 //! Each lane does exactly the arithmetic of the scalar code, in the same order and without
-//! fused multiply-adds, so a batch gives bitwise the values of the pairs one by one: the
-//! pair terms and kernels can offer a lane form ([`crate::pair_terms::ViscosityTerm`],
-//! [`crate::kernel::Kernel`]) or fall back on their scalar form lane by lane.
+//! fused multiply-adds, so a batch gives bitwise the pair values of the pairs one by one:
+//! the pair terms and kernels can offer a lane form ([`crate::pair_terms::ViscosityTerm`],
+//! [`crate::kernel::Kernel`]) or fall back on their scalar form lane by lane. (The pass
+//! then adds a particle's pair values per lane, [`F64s::sum_lanes`], in a fixed order.)
 
 use crate::vector::Vector;
 use std::marker::PhantomData;
@@ -21,8 +22,9 @@ use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub};
 pub const LANES: usize = 4;
 
 /// Whether the lanes are AVX registers in this build. Without AVX the pair loops evaluate
-/// their pairs one by one instead (the same bits): the plain-array lanes were slower than
-/// the scalar code (dam break, dx = 0.005 m, 1 s, one thread: 5.3 s against 4.8 s).
+/// their pairs one by one instead (the same pair values, added in another order): the
+/// plain-array lanes were slower than the scalar code (dam break, dx = 0.005 m, 1 s, one
+/// thread: 5.3 s against 4.8 s).
 pub const LANES_ARE_VECTORS: bool = cfg!(all(target_arch = "x86_64", target_feature = "avx"));
 
 /// One `f64` per pair of a batch: an AVX register where the build enables AVX
