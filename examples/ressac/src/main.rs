@@ -205,6 +205,17 @@ fn report_outcome(result: Result<PathBuf, CliError>) -> ExitCode {
     }
 }
 
+/// Prints the report's path and which cases (`what`: how many of what) failed their
+/// criterion; the exit code for it.
+fn cases_failed(report: &std::path::Path, what: &str, failed: &[String]) -> ExitCode {
+    println!("report: {}", report.display());
+    eprintln!(
+        "error: {what} failed their criterion: {}",
+        failed.join(", ")
+    );
+    ExitCode::from(STABILITY_FAILED_EXIT)
+}
+
 /// Exit code of `ressac stability` when a case fails its criterion (and of `ressac
 /// validate` when a case of its stability section does).
 const STABILITY_FAILED_EXIT: u8 = 1;
@@ -339,16 +350,11 @@ fn main() -> ExitCode {
                     );
                     ExitCode::SUCCESS
                 }
-                Ok(outcome) => {
-                    println!("report: {}", outcome.report.display());
-                    eprintln!(
-                        "error: {} of {} cases failed their criterion: {}",
-                        outcome.failed.len(),
-                        outcome.cases,
-                        outcome.failed.join(", ")
-                    );
-                    ExitCode::from(STABILITY_FAILED_EXIT)
-                }
+                Ok(outcome) => cases_failed(
+                    &outcome.report,
+                    &format!("{} of {} cases", outcome.failed.len(), outcome.cases),
+                    &outcome.failed,
+                ),
                 Err(e) => report_outcome(Err(e)),
             }
         }
@@ -376,13 +382,9 @@ fn main() -> ExitCode {
             display.finish();
             match result {
                 Ok(outcome) if !outcome.stability_failed.is_empty() => {
-                    println!("report: {}", outcome.report.display());
-                    eprintln!(
-                        "error: {} stability case(s) of the report failed their criterion: {}",
-                        outcome.stability_failed.len(),
-                        outcome.stability_failed.join(", ")
-                    );
-                    ExitCode::from(STABILITY_FAILED_EXIT)
+                    let failed = &outcome.stability_failed;
+                    let what = format!("{} stability case(s) of the report", failed.len());
+                    cases_failed(&outcome.report, &what, failed)
                 }
                 other => report_outcome(other.map(|outcome| outcome.report)),
             }

@@ -1154,15 +1154,11 @@ pub fn stability(
         "# Ressac stability suite{}\n\n",
         if quick { " (--quick)" } else { "" }
     );
-    let (_, verdicts) = run_suite(&list, out, reuse, &title, on_start, progress)?;
+    let (_, cases, failed) = run_suite(&list, out, reuse, &title, on_start, progress)?;
     Ok(SuiteOutcome {
         report: out.join("stability.md"),
-        cases: verdicts.len(),
-        failed: verdicts
-            .iter()
-            .filter(|(_, v)| !v.pass)
-            .map(|(name, _)| name.clone())
-            .collect(),
+        cases,
+        failed,
     })
 }
 
@@ -1177,12 +1173,7 @@ pub fn run_cases(
     progress: &mut (dyn FnMut(f64, f64) + Send),
 ) -> Result<(String, Vec<String>), CliError> {
     let title = "# Ressac stability cases\n\n";
-    let (table, verdicts) = run_suite(list, out, reuse, title, on_start, progress)?;
-    let failed = verdicts
-        .into_iter()
-        .filter(|(_, verdict)| !verdict.pass)
-        .map(|(name, _)| name)
-        .collect();
+    let (table, _, failed) = run_suite(list, out, reuse, title, on_start, progress)?;
     Ok((table, failed))
 }
 
@@ -1231,7 +1222,7 @@ fn run_suite(
     title: &str,
     on_start: &mut dyn FnMut(usize, usize, &str),
     progress: &mut (dyn FnMut(f64, f64) + Send),
-) -> Result<(String, Vec<(String, Verdict)>), CliError> {
+) -> Result<(String, usize, Vec<String>), CliError> {
     let list = with_references(list);
     let mut rows: Vec<Row> = Vec::new();
     let mut table = report_table(&rows, list.len(), None);
@@ -1274,10 +1265,12 @@ fn run_suite(
         table = report_table(&rows, list.len(), None);
         write_report(out, title, &table, &rows, list.len(), None)?;
     }
-    Ok((
-        table,
-        rows.into_iter().map(|r| (r.name, r.verdict)).collect(),
-    ))
+    let failed = rows
+        .iter()
+        .filter(|r| !r.verdict.pass)
+        .map(|r| r.name.clone())
+        .collect();
+    Ok((table, rows.len(), failed))
 }
 
 /// The Markdown table of the finished cases, its legend and its tally.
