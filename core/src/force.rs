@@ -35,6 +35,7 @@ use crate::pair_terms::{
     ArtificialViscosity, DensityDiffusion, DiffusionChoice, DiffusionTerm, LaminarViscosity,
     NoDiffusion, NoViscosity, PairData, PairLanes, ViscosityChoice, ViscosityTerm, WallFriction,
 };
+use crate::single_precision::{PairPrecision, SinglePrecisionPass};
 use crate::vector::Vector;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -383,6 +384,9 @@ pub struct ForceSpec {
     /// The air of a two-phase scene (none: single-phase).
     #[serde(default)]
     pub two_phase: Option<crate::two_phase::TwoPhaseSpec>,
+    /// The precision of the fluid–fluid pairs ([`crate::single_precision`]).
+    #[serde(default)]
+    pub precision: PairPrecision,
 }
 
 impl ForceSpec {
@@ -403,6 +407,7 @@ impl ForceSpec {
             diffusion,
             traversal: PairTraversal::Auto,
             two_phase: None,
+            precision: PairPrecision::F64,
         }
     }
 
@@ -450,9 +455,13 @@ impl ForceSpec {
                     traversal,
                     description,
                 };
-                match &self.two_phase {
-                    None => Box::new(pass) as Box<dyn ForceModel<V>>,
-                    Some(air) => Box::new(crate::two_phase::TwoPhasePass::new(
+                match (&self.two_phase, self.precision) {
+                    (None, PairPrecision::F64) => Box::new(pass) as Box<dyn ForceModel<V>>,
+                    // The scene refuses F32 with the gather or with air.
+                    (None, PairPrecision::F32) => {
+                        Box::new(SinglePrecisionPass::new(pass, self.reference_density))
+                    }
+                    (Some(air), _) => Box::new(crate::two_phase::TwoPhasePass::new(
                         pass,
                         $diffusion((air.air_density, air.air_sound_speed)),
                         air,
@@ -677,7 +686,7 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
     /// count) only the wall neighbours are added to them; without, the fluid neighbours
     /// are gathered too.
     #[inline(always)]
-    fn fluid_particle<V: Vector>(
+    pub(crate) fn fluid_particle<V: Vector>(
         &self,
         i: usize,
         input: &PassInput<V>,

@@ -7,6 +7,7 @@
 //! Its gradient is `∇_i W_ij = σ_d / h^(d+1) · f'(q) · (x_i − x_j) / r`.
 
 use crate::lanes::F64s;
+use crate::lanes32::F32s;
 use std::fmt::Debug;
 
 /// A smoothing kernel shape. Implementations are small `Copy` values: the pair loop is
@@ -31,6 +32,13 @@ pub trait Kernel: Copy + Send + Sync + Debug + 'static {
     #[inline(always)]
     fn shape_derivative_over_q_lanes(&self, q: F64s) -> F64s {
         F64s::from_fn(|k| self.shape_derivative_over_q(q.lane(k)))
+    }
+    /// [`Kernel::shape_derivative_over_q`] of a single-precision batch
+    /// (`run.pair_precision = "F32"`). The default evaluates the `f64` form lane by lane and
+    /// rounds it; a kernel can override it with `f32` lane arithmetic.
+    #[inline(always)]
+    fn shape_derivative_over_q_lanes32(&self, q: F32s) -> F32s {
+        F32s::from_fn(|k| self.shape_derivative_over_q(f64::from(q.lane(k))) as f32)
     }
     /// Normalisation `σ_d` for `dim` = 1, 2 or 3 dimensions.
     fn normalisation(&self, dim: usize) -> f64;
@@ -91,6 +99,16 @@ impl<K: Kernel> KernelEval<K> {
         let factor =
             self.gradient_over_q_scale * self.kernel.shape_derivative_over_q_lanes(r * self.inv_h);
         r.gt(F64s::splat(0.0)).select(factor, F64s::splat(0.0))
+    }
+
+    /// [`KernelEval::gradient_factor`] of a single-precision batch, with the constants
+    /// rounded to `f32`.
+    #[inline(always)]
+    pub fn gradient_factor_lanes32(&self, r: F32s) -> F32s {
+        let q = r * (self.inv_h as f32);
+        let factor =
+            (self.gradient_over_q_scale as f32) * self.kernel.shape_derivative_over_q_lanes32(q);
+        r.gt(F32s::splat(0.0)).select(factor, F32s::splat(0.0))
     }
 }
 

@@ -118,6 +118,15 @@ impl F64s {
     }
 }
 
+#[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+impl F64s {
+    /// The AVX register (for the conversions of [`crate::lanes32`]).
+    #[inline(always)]
+    pub(crate) fn register(self) -> std::arch::x86_64::__m256d {
+        self.0
+    }
+}
+
 impl Mask {
     /// Bit k set where lane k is set.
     #[inline(always)]
@@ -444,6 +453,12 @@ impl<V: Vector> VLanes<V> {
     }
 
     /// Every lane the zero vector.
+    /// The lanes of one axis.
+    #[inline(always)]
+    pub fn axis(&self, axis: usize) -> F64s {
+        self.axes[axis]
+    }
+
     #[inline(always)]
     pub fn zero() -> Self {
         Self {

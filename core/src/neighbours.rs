@@ -113,6 +113,11 @@ impl CellGrid {
         true
     }
 
+    /// The centre of the grid's box.
+    pub fn centre<V: Vector>(&self) -> V {
+        V::from_fn(|axis| self.origin[axis] + 0.5 * self.dims[axis] as f64 * self.cell_size)
+    }
+
     /// Number of cells.
     pub fn cell_count(&self) -> usize {
         self.dims.iter().product()

@@ -7,6 +7,7 @@
 //! own viscosity law) is an [`crate::force::ExtraPairPass`] plugin.
 
 use crate::lanes::{F64s, VLanes};
+use crate::lanes32::{F32s, VLanes32};
 use crate::vector::Vector;
 use serde::{Deserialize, Serialize};
 
@@ -100,6 +101,69 @@ impl<V: Vector> PairLanes<V> {
     }
 }
 
+/// [`PairLanes`] in single precision (`run.pair_precision = "F32"`): the values of
+/// [`LANES32`](crate::lanes32::LANES32) pairs (i, j_k), with the positions relative to a
+/// common origin ([`crate::single_precision`]).
+#[derive(Clone, Copy, Debug)]
+pub struct PairLanes32<V: Vector> {
+    /// x_i − x_j.
+    pub offset: VLanes32<V>,
+    /// r².
+    pub distance_squared: F32s,
+    /// 1/(r² + η²).
+    pub inverse_softened_distance_squared: F32s,
+    /// ∇_i W_ij.
+    pub gradient: VLanes32<V>,
+    /// v_i − v_j.
+    pub relative_velocity: VLanes32<V>,
+    /// ρ_i.
+    pub density_i: f32,
+    /// ρ_j.
+    pub density_j: F32s,
+    /// ρ_j − ρ_i, from the two densities' deviations from the rest density: exact to the
+    /// deviations' rounding, where the difference of the two densities rounded to `f32`
+    /// near 1000 kg/m³ would be off by up to 6e-5 kg/m³.
+    pub density_difference: F32s,
+    /// m_j.
+    pub mass_j: F32s,
+    /// 1/ρ_j.
+    pub inverse_density_j: F32s,
+    /// 1/(ρ_i + ρ_j).
+    pub inverse_density_sum: F32s,
+    /// c_i.
+    pub sound_speed_i: f32,
+    /// c_j.
+    pub sound_speed_j: F32s,
+    /// h.
+    pub smoothing_length: f32,
+    /// μ_ij = h v_ij·x_ij / (r² + η²).
+    pub mu: F32s,
+}
+
+impl<V: Vector> PairLanes32<V> {
+    /// Pair k's values in `f64` (for a term without a single-precision lane form).
+    #[inline(always)]
+    pub fn lane(&self, k: usize) -> PairData<V> {
+        let w = |x: F32s| f64::from(x.lane(k));
+        PairData {
+            offset: self.offset.lane(k),
+            distance_squared: w(self.distance_squared),
+            inverse_softened_distance_squared: w(self.inverse_softened_distance_squared),
+            gradient: self.gradient.lane(k),
+            relative_velocity: self.relative_velocity.lane(k),
+            density_i: f64::from(self.density_i),
+            density_j: w(self.density_j),
+            mass_j: w(self.mass_j),
+            inverse_density_j: w(self.inverse_density_j),
+            inverse_density_sum: w(self.inverse_density_sum),
+            sound_speed_i: f64::from(self.sound_speed_i),
+            sound_speed_j: w(self.sound_speed_j),
+            smoothing_length: f64::from(self.smoothing_length),
+            mu: w(self.mu),
+        }
+    }
+}
+
 /// A viscous acceleration on particle i from particle j, in the momentum-conserving form
 /// `dv_i/dt += m_j f_ij`, `dv_j/dt −= m_i f_ij`, so the pass that visits each pair once
 /// ([`crate::force`]) gives both particles their share of one evaluation.
@@ -112,6 +176,14 @@ pub trait ViscosityTerm<V: Vector>: Copy + Send + Sync + 'static {
     #[inline(always)]
     fn pair_force_lanes(&self, pairs: &PairLanes<V>) -> VLanes<V> {
         VLanes::from_vectors(|k| self.pair_force(&pairs.lane(k)))
+    }
+    /// [`ViscosityTerm::pair_force`] of a single-precision batch. The default evaluates the
+    /// `f64` form pair by pair and rounds it; the built-in terms have `f32` lane forms.
+    #[inline(always)]
+    fn pair_force_lanes32(&self, pairs: &PairLanes32<V>) -> VLanes32<V> {
+        let forces: [V; crate::lanes32::LANES32] =
+            std::array::from_fn(|k| self.pair_force(&pairs.lane(k)));
+        VLanes32::from_vectors(|k| forces[k])
     }
     /// Contribution to dv_i/dt: `m_j f_ij`.
     #[inline(always)]
@@ -132,6 +204,12 @@ pub trait DiffusionTerm<V: Vector>: Copy + Send + Sync + 'static {
     fn density_flux_lanes(&self, pairs: &PairLanes<V>) -> F64s {
         F64s::from_fn(|k| self.density_flux(&pairs.lane(k)))
     }
+    /// [`DiffusionTerm::density_flux`] of a single-precision batch (default: the `f64` form
+    /// pair by pair, rounded).
+    #[inline(always)]
+    fn density_flux_lanes32(&self, pairs: &PairLanes32<V>) -> F32s {
+        F32s::from_fn(|k| self.density_flux(&pairs.lane(k)) as f32)
+    }
     /// Contribution to dρ_i/dt: `φ_ij m_j/ρ_j`.
     #[inline(always)]
     fn density_rate(&self, pair: &PairData<V>) -> f64 {
@@ -150,6 +228,10 @@ impl<V: Vector> ViscosityTerm<V> for NoViscosity {
     #[inline(always)]
     fn pair_force_lanes(&self, _: &PairLanes<V>) -> VLanes<V> {
         VLanes::splat(V::ZERO)
+    }
+    #[inline(always)]
+    fn pair_force_lanes32(&self, _: &PairLanes32<V>) -> VLanes32<V> {
+        VLanes32::zero()
     }
 }
 
@@ -181,6 +263,14 @@ impl<V: Vector> ViscosityTerm<V> for ArtificialViscosity {
         let pi = (-self.alpha * c_mean * mu + self.beta * mu * mu) * (2.0 * p.inverse_density_sum);
         p.gradient.scale(-pi)
     }
+    #[inline(always)]
+    fn pair_force_lanes32(&self, p: &PairLanes32<V>) -> VLanes32<V> {
+        let (alpha, beta) = (self.alpha as f32, self.beta as f32);
+        let mu = p.mu.min(F32s::splat(0.0));
+        let c_mean = 0.5 * (p.sound_speed_i + p.sound_speed_j);
+        let pi = (-alpha * c_mean * mu + beta * mu * mu) * (2.0 * p.inverse_density_sum);
+        p.gradient.scale(-pi)
+    }
 }
 
 /// Laminar viscosity in the form of Lo & Shao (2002), after Morris et al. (1997):
@@ -204,6 +294,14 @@ impl<V: Vector> ViscosityTerm<V> for LaminarViscosity {
     fn pair_force_lanes(&self, p: &PairLanes<V>) -> VLanes<V> {
         let coef = 4.0
             * self.kinematic_viscosity
+            * p.offset.dot(p.gradient)
+            * p.inverse_softened_distance_squared
+            * p.inverse_density_sum;
+        p.relative_velocity.scale(coef)
+    }
+    #[inline(always)]
+    fn pair_force_lanes32(&self, p: &PairLanes32<V>) -> VLanes32<V> {
+        let coef = (4.0 * self.kinematic_viscosity as f32)
             * p.offset.dot(p.gradient)
             * p.inverse_softened_distance_squared
             * p.inverse_density_sum;
@@ -253,6 +351,10 @@ impl<V: Vector> DiffusionTerm<V> for NoDiffusion {
     fn density_flux_lanes(&self, _: &PairLanes<V>) -> F64s {
         F64s::splat(0.0)
     }
+    #[inline(always)]
+    fn density_flux_lanes32(&self, _: &PairLanes32<V>) -> F32s {
+        F32s::splat(0.0)
+    }
 }
 
 /// δ-SPH density diffusion of Molteni & Colagrossi (2009, Comput. Phys. Commun. 180):
@@ -282,6 +384,13 @@ impl<V: Vector> DiffusionTerm<V> for DensityDiffusion<V> {
         let difference = p.density_j - p.density_i - hydrostatic;
         let projection = -p.offset.dot(p.gradient) * p.inverse_softened_distance_squared;
         self.coefficient * 2.0 * difference * projection
+    }
+    #[inline(always)]
+    fn density_flux_lanes32(&self, p: &PairLanes32<V>) -> F32s {
+        let hydrostatic = -VLanes32::splat_vector(self.hydrostatic_gradient).dot(p.offset);
+        let difference = p.density_difference - hydrostatic;
+        let projection = -p.offset.dot(p.gradient) * p.inverse_softened_distance_squared;
+        (2.0 * self.coefficient as f32) * difference * projection
     }
 }
 

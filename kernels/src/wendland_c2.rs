@@ -2,6 +2,7 @@
 
 use ressac_core::kernel::Kernel;
 use ressac_core::lanes::F64s;
+use ressac_core::lanes32::F32s;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -53,6 +54,12 @@ impl Kernel for WendlandC2 {
         let t = 1.0 - 0.5 * q;
         let inside = -5.0 * t * t * t;
         q.lt(F64s::splat(2.0)).select(inside, F64s::splat(0.0))
+    }
+    #[inline(always)]
+    fn shape_derivative_over_q_lanes32(&self, q: F32s) -> F32s {
+        let t = 1.0 - 0.5 * q;
+        let inside = -5.0 * t * t * t;
+        q.lt(F32s::splat(2.0)).select(inside, F32s::splat(0.0))
     }
     fn normalisation(&self, dim: usize) -> f64 {
         match dim {

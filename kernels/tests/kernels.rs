@@ -339,3 +339,37 @@ fn the_interior_sums_catch_a_3d_normalisation_off_by_three_percent() {
         assert!(!interior_failures("WendlandC2", Scaled(WendlandC2, factor)).is_empty());
     }
 }
+
+/// The single-precision lane form of the gradient factor follows the `f64` form to `f32`
+/// rounding (a few units in the last place of the largest factor) for every kernel, and is
+/// zero at r = 0 and beyond the support.
+#[test]
+fn single_precision_gradient_factor_follows_the_f64_form() {
+    use ressac_core::lanes32::{F32s, LANES32};
+    fn check<K: Kernel>(name: &str, k: K) {
+        let (h, s) = (0.013, k.support());
+        let eval = KernelEval::new(k, h, 2);
+        let largest = (0..=1000)
+            .map(|i| eval.gradient_factor(s * h * i as f64 / 1000.0).abs())
+            .fold(0.0, f64::max);
+        for i in 0..100 {
+            let r = F32s::from_fn(|lane| ((s + 0.3) * h * (8 * i + lane) as f64 / 800.0) as f32);
+            let factor = eval.gradient_factor_lanes32(r);
+            for lane in 0..LANES32 {
+                let r = f64::from(r.lane(lane));
+                let exact = eval.gradient_factor(r);
+                let single = f64::from(factor.lane(lane));
+                assert!(
+                    (single - exact).abs() <= 4e-7 * largest,
+                    "{name} F({r}) = {single} against {exact}"
+                );
+                if r == 0.0 || r >= s * h {
+                    assert_eq!(single, 0.0, "{name} F({r})");
+                }
+            }
+        }
+    }
+    check("CubicSpline", CubicSpline);
+    check("WendlandC2", WendlandC2);
+    check("QuinticSpline", QuinticSpline);
+}

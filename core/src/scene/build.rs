@@ -42,6 +42,7 @@ impl Scene {
     pub fn force_spec(&self) -> ForceSpec {
         ForceSpec {
             traversal: self.run.pair_traversal,
+            precision: self.run.pair_precision,
             two_phase: self.air.as_ref().map(|air| TwoPhaseSpec {
                 air_density: air.density,
                 air_sound_speed: self.air_sound_speed(),

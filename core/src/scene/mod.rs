@@ -222,6 +222,7 @@ impl Scene {
             shifting.validate()?;
         }
         self.run.validate()?;
+        self.validate_precision()?;
         self.viscosity.validate()?;
         self.density_diffusion.validate()?;
         self.output.validate()?;
@@ -235,6 +236,32 @@ impl Scene {
         let reference = self.resolved().eos_reference();
         self.eos.calibrate(reference)?;
         self.validate_air()
+    }
+
+    /// `run.pair_precision = "F32"` is a form of the half-stencil sweep of a single-phase
+    /// pass.
+    fn validate_precision(&self) -> Result<(), SceneError> {
+        use crate::force::PairTraversal;
+        use crate::single_precision::PairPrecision;
+        if self.run.pair_precision != PairPrecision::F32 {
+            return Ok(());
+        }
+        if self.run.pair_traversal == PairTraversal::Gather {
+            return Err(SceneError::invalid(
+                "run.pair_traversal",
+                "\"Gather\"",
+                "run.pair_precision = \"F32\" evaluates the pairs by the half-stencil sweep: \
+                 use \"Auto\" or \"HalfStencil\", or \"F64\"",
+            ));
+        }
+        if self.air.is_some() {
+            return Err(SceneError::invalid(
+                "run.pair_precision",
+                "\"F32\"",
+                "not available with [air] (two-phase): its pairs are evaluated in f64 only",
+            ));
+        }
+        Ok(())
     }
 
     /// The air of a two-phase scene: its values, what it needs of the rest of the scene, and

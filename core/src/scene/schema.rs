@@ -122,6 +122,12 @@ pub struct RunControl {
     /// by rounding ([`crate::force::PairTraversal`]).
     #[serde(default)]
     pub pair_traversal: crate::force::PairTraversal,
+    /// The precision of the fluid–fluid pair arithmetic: `"F64"` (default) or `"F32"`
+    /// (eight pairs per register; the state, the walls and every particle's sums stay
+    /// `f64`, [`crate::single_precision`]). `"F32"` needs the half-stencil sweep and a
+    /// single-phase scene.
+    #[serde(default)]
+    pub pair_precision: crate::single_precision::PairPrecision,
 }
 fn default_wall_guard() -> bool {
     true

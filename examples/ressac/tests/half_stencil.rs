@@ -239,3 +239,96 @@ fn half_stencil_blocks_meet_every_pair_once_and_write_disjoint_particles() {
     let radius = sim.system.force.support_radius();
     check_sweep(&sim.system.grid, &sim.system.particles.position, nf, radius);
 }
+
+/// The largest |dv/dt| and |dρ/dt| of `e`'s fluid particles.
+fn scales<V: Vector>(e: &Evaluation<V>, nf: usize) -> (f64, f64) {
+    let a = e.acceleration[..nf]
+        .iter()
+        .map(|a| a.norm())
+        .fold(0.0, f64::max);
+    let d = e.density_rate[..nf]
+        .iter()
+        .map(|d| d.abs())
+        .fold(0.0, f64::max);
+    (a, d)
+}
+
+/// The single-precision pass (`run.pair_precision = "F32"`) on the state of an `f64` run:
+/// its sums follow the `f64` half-stencil sweep's to `f32` rounding (bounds about five times
+/// the largest difference measured), it is not the `f64` pass under another name, it meets
+/// the same pairs but for a few on the support's edge, and it gives the same bits on 1 and
+/// 2 threads.
+fn check_single_precision<V: Vector>(
+    sim: &Simulation<V>,
+    single: &dyn ForceModel<V>,
+    bound_acceleration: f64,
+    bound_density_rate: f64,
+) {
+    let nf = sim.system.particles.fluid_count;
+    let double = evaluate(&*sim.system.force, sim);
+    let one = in_pool(1, || evaluate(single, sim));
+    let two = in_pool(2, || evaluate(single, sim));
+    assert_bitwise(&one, &two);
+    assert!(single.describe().contains("f32"), "{}", single.describe());
+    let (scale_a, scale_d) = scales(&double, nf);
+    let (mut worst_a, mut worst_d) = (0.0f64, 0.0f64);
+    for i in 0..nf {
+        worst_a = worst_a.max((double.acceleration[i] - one.acceleration[i]).norm() / scale_a);
+        worst_d = worst_d.max((double.density_rate[i] - one.density_rate[i]).abs() / scale_d);
+    }
+    println!(
+        "largest f32 − f64 difference: dv/dt {worst_a:.2e}, dρ/dt {worst_d:.2e} of the largest"
+    );
+    assert!(
+        worst_a > 0.0 && worst_d > 0.0,
+        "the F32 pass gave the f64 bits"
+    );
+    assert!(
+        worst_a < bound_acceleration && worst_d < bound_density_rate,
+        "f32 against f64: dv/dt {worst_a:.2e}, dρ/dt {worst_d:.2e} of the largest"
+    );
+    let pairs = double.stats.interactions as f64;
+    let missed = (double.stats.interactions as f64 - one.stats.interactions as f64).abs();
+    assert!(missed <= 1e-4 * pairs, "{missed} of {pairs} pairs differ");
+    let relative = |a: f64, b: f64| (a - b).abs() / a.abs();
+    assert!(relative(double.stats.max_signal_speed, one.stats.max_signal_speed) < 1e-5);
+}
+
+fn single_precision_scene(text: &str, spacing: &str) -> Scene {
+    scene(
+        text,
+        &[
+            format!("resolution.spacing={spacing}"),
+            "run.pair_precision=\"F32\"".into(),
+        ],
+    )
+}
+
+#[test]
+fn single_precision_pass_follows_the_f64_sums_in_2d_on_any_thread_count() {
+    let (_, sim) = dam_break_2d("HalfStencil");
+    let single = single_precision_scene(scene_text("dam_break.toml"), "0.0073");
+    let single = single
+        .build_2d()
+        .expect("the F32 dam break builds")
+        .system
+        .force;
+    check_single_precision(&sim, &*single, 1.5e-5, 1e-4);
+}
+
+#[test]
+fn single_precision_pass_follows_the_f64_sums_in_3d_on_any_thread_count() {
+    let (_, sim) = dam_break_3d("HalfStencil");
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scenes/spheric2_dam_break_3d.toml"
+    ))
+    .expect("the SPHERIC 2 scene is shipped");
+    let single = single_precision_scene(&text, "0.08");
+    let single = single
+        .build_3d()
+        .expect("the F32 3D scene builds")
+        .system
+        .force;
+    check_single_precision(&sim, &*single, 1.5e-5, 1e-4);
+}
