@@ -331,10 +331,7 @@ use avx2 as backend;
 #[cfg(not(all(target_arch = "x86_64", target_feature = "avx2")))]
 use portable as backend;
 
-#[cfg_attr(
-    all(target_arch = "x86_64", target_feature = "avx2"),
-    allow(dead_code)
-)]
+#[cfg_attr(all(target_arch = "x86_64", target_feature = "avx2"), allow(dead_code))]
 mod portable {
     pub(super) type Lanes = [f32; 8];
 

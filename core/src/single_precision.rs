@@ -23,7 +23,7 @@
 
 use crate::force::{
     half_stencil_pass, ForceModel, FusedPass, PassInput, PassOutput, PassStats, SharedSums,
-    PAIR_BATCH,
+    MIN_CHUNK, PAIR_BATCH,
 };
 use crate::kernel::Kernel;
 use crate::lanes::{VLanes, LANES};
@@ -31,6 +31,7 @@ use crate::lanes32::{gather_records, AxisArrays, F32s, VLanes32, LANES32};
 use crate::neighbours::CellBlock;
 use crate::pair_terms::{DiffusionTerm, PairLanes32, ViscosityTerm};
 use crate::vector::Vector;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::Mutex;
 
@@ -68,20 +69,22 @@ impl SingleFields {
     fn fill<V: Vector>(&mut self, input: &PassInput<V>, origin: V, rest_density: f64) {
         let nf = input.fluid_count;
         self.position.fill_from(&input.position[..nf], origin);
-        self.records.clear();
-        self.records.extend((0..nf).map(|k| {
-            let v = input.velocity[k];
-            let mut record = [0.0f32; LANES32];
-            for axis in 0..V::DIM {
-                record[VELOCITY + axis] = v.component(axis) as f32;
-            }
-            record[DENSITY] = input.density[k] as f32;
-            record[DENSITY_DEVIATION] = (input.density[k] - rest_density) as f32;
-            record[MASS] = input.mass[k] as f32;
-            record[SOUND_SPEED] = input.sound_speed[k] as f32;
-            record[PRESSURE_TERM] = input.pressure_term[k] as f32;
-            record
-        }));
+        self.records.resize(nf, [0.0; LANES32]);
+        self.records
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(MIN_CHUNK)
+            .for_each(|(k, record)| {
+                let v = input.velocity[k];
+                for axis in 0..V::DIM {
+                    record[VELOCITY + axis] = v.component(axis) as f32;
+                }
+                record[DENSITY] = input.density[k] as f32;
+                record[DENSITY_DEVIATION] = (input.density[k] - rest_density) as f32;
+                record[MASS] = input.mass[k] as f32;
+                record[SOUND_SPEED] = input.sound_speed[k] as f32;
+                record[PRESSURE_TERM] = input.pressure_term[k] as f32;
+            });
     }
 
     /// Particle k's position (relative to the origin) in every lane.

@@ -27,9 +27,13 @@
 //! leave-out table at 0.04 m; `--only-3d` prints the 3D tables alone. They are opt-in: the
 //! 213k case takes tens of seconds to set up and a round of it several seconds.
 //!
+//! The set evaluates the fluid pairs in single precision (`run.pair_precision = "F32"`);
+//! with `--f64` the scaling tables are measured in double precision. The plugin-selection
+//! table compares `f64` passes (the Rust-code pass is the `f64` `FusedPass`).
+//!
 //! `cargo run --release -p ressac-examples --example step_scaling -- [ROUNDS] [n,n,...]
-//! [--3d | --only-3d]` (defaults: 20 rounds, n = 50,100,200 particles across the column,
-//! 2n² fluid particles; 2D only).
+//! [--3d | --only-3d] [--f64]` (defaults: 20 rounds, n = 50,100,200 particles across the
+//! column, 2n² fluid particles; 2D only).
 
 use ressac_core::force::{FusedPass, PassOutput};
 use ressac_core::parallel::with_busy_workers;
@@ -51,7 +55,7 @@ fn plugin_selection(pool: &rayon::ThreadPool, rounds: usize, sizes: &[usize]) {
     println!("| particles | scene file | Rust code | difference of medians | of minima |");
     println!("|---|---|---|---|---|");
     for &n in sizes {
-        let (scene, sim) = bench_case::dam_break(n);
+        let (scene, sim) = bench_case::dam_break_with(n, &["run.pair_precision=\"F64\""]);
         let hard_coded = bench_case::hard_coded_pass(&scene);
         let input = bench_case::pass_input(&sim);
         let s = &sim.system;
@@ -150,7 +154,14 @@ fn leave_out(pool: &rayon::ThreadPool, rounds: usize) {
         ),
         (
             "dam break, gather pass (each pair from both sides)",
-            bench_case::dam_break_with(100, &["run.pair_traversal=\"Gather\""]).1,
+            bench_case::dam_break_with(
+                100,
+                &[
+                    "run.pair_traversal=\"Gather\"",
+                    "run.pair_precision=\"F64\"",
+                ],
+            )
+            .1,
         ),
     ];
     let walls: Vec<(&str, Simulation<DVec2>)> = vec![
@@ -205,7 +216,14 @@ fn leave_out_3d(pool: &rayon::ThreadPool, rounds: usize) {
         ),
         (
             "SPHERIC 2 (3D), gather pass (each pair from both sides)",
-            bench_case::spheric2_with(dx, &["run.pair_traversal=\"Gather\""]).1,
+            bench_case::spheric2_with(
+                dx,
+                &[
+                    "run.pair_traversal=\"Gather\"",
+                    "run.pair_precision=\"F64\"",
+                ],
+            )
+            .1,
         ),
     ];
     println!();
@@ -507,12 +525,19 @@ fn main() {
     let (flags, positional): (Vec<&String>, Vec<&String>) =
         args.iter().partition(|a| a.starts_with("--"));
     let (mut two_d, mut three_d) = (true, false);
+    let mut precision: Vec<&str> = Vec::new();
     for flag in flags {
         match flag.as_str() {
             "--3d" => three_d = true,
             "--only-3d" => (two_d, three_d) = (false, true),
-            other => panic!("unknown option {other} (--3d, --only-3d)"),
+            "--f64" => precision.push("run.pair_precision=\"F64\""),
+            other => panic!("unknown option {other} (--3d, --only-3d, --f64)"),
         }
+    }
+    if !precision.is_empty() {
+        println!(
+            "Fluid pairs in double precision (run.pair_precision = \"F64\") in the scaling tables."
+        );
     }
     let rounds: usize = positional
         .first()
@@ -535,7 +560,7 @@ fn main() {
             .map(|&n| {
                 CONFIGURATIONS
                     .iter()
-                    .map(|_| bench_case::dam_break(n).1)
+                    .map(|_| bench_case::dam_break_with(n, &precision).1)
                     .collect()
             })
             .collect();
@@ -555,7 +580,7 @@ fn main() {
             .map(|&dx| {
                 CONFIGURATIONS
                     .iter()
-                    .map(|_| bench_case::spheric2_with(dx, &[]).1)
+                    .map(|_| bench_case::spheric2_with(dx, &precision).1)
                     .collect()
             })
             .collect();

@@ -92,6 +92,10 @@ enum Command {
         /// Leave out the report's stability section.
         #[arg(long)]
         no_stability: bool,
+        /// Override a scene value of every SPH run, after its set (repeatable), for example
+        /// `--set 'run.pair_precision="F32"'`; the report lists the overrides.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
         /// No progress bars.
         #[arg(long)]
         quiet: bool,
@@ -365,10 +369,12 @@ fn main() -> ExitCode {
             threads,
             reuse,
             no_stability,
+            sets,
             quiet,
         } => {
             let mut options = ValidateOptions::new(if full { Mode::Full } else { Mode::Quick });
             options.threads = threads;
+            options.sph_overrides = sets;
             options.reuse = reuse;
             options.stability = !no_stability;
             let mut display = SeriesDisplay::new("runs", ProgressMode::detect(quiet));

@@ -163,7 +163,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_recommended_set_is_the_eight_overrides_in_the_order_of_its_file() {
+    fn the_recommended_set_is_the_nine_overrides_in_the_order_of_its_file() {
         assert_eq!(
             recommended_set().unwrap(),
             [
@@ -174,6 +174,7 @@ mod tests {
                 "density_diffusion.type=\"Fourtakas\"",
                 "density_diffusion.delta=0.1",
                 "run.cfl=0.5",
+                "run.pair_precision=\"F32\"",
                 "wall.type=\"GeneralisedWall\"",
             ]
         );

@@ -16,6 +16,8 @@ use ressac_examples::{link_plugins, recommended_set};
 fn scene(text: &str, overrides: &[String]) -> Scene {
     link_plugins();
     let mut all = recommended_set().expect("the recommended set parses");
+    // The f64 passes (the single-precision tests override this).
+    all.push("run.pair_precision=\"F64\"".into());
     all.extend(overrides.iter().cloned());
     Scene::from_toml(text, &all).expect("the scene parses")
 }

@@ -1,9 +1,10 @@
-//! Stored-gauge regression test: two short runs with Ressac's recommended set whose gauges are
+//! Stored-gauge regression test: short runs with Ressac's recommended set whose gauges are
 //! compared with files kept in the repository, so "results unchanged" after a refactoring is
 //! a test, not a sentence.
 //!
 //! - the dam break at a/20 (dx = 0.0073 m) to t = 0.3 s;
 //! - the forced sloshing tank at 81 particles across (dx = 0.004938 m) to t = 0.5 s;
+//! - both with the set's single-precision fluid pairs and with `run.pair_precision = "F64"`;
 //! - the VOF dam break at 24 × 24 cells to t = 0.6 s and the VOF forced sloshing tank at
 //!   32 × 16 cells to t = 4 s (past the stop at 3.43 s), compared as text: the VOF gauges
 //!   must not move by a printed digit.
@@ -135,18 +136,44 @@ fn check_against_stored(name: &str, scene: &str, overrides: &[&str]) {
 #[test]
 fn dam_break_a20_gauges_match_the_stored_run() {
     check_against_stored(
-        "dam_break_a20_0.3s",
+        "dam_break_a20_0.3s_f32",
         "dam_break.toml",
         &["resolution.spacing=0.0073", "run.end_time=0.3"],
     );
 }
 
 #[test]
+fn dam_break_a20_gauges_in_f64_match_the_stored_run() {
+    check_against_stored(
+        "dam_break_a20_0.3s",
+        "dam_break.toml",
+        &[
+            "resolution.spacing=0.0073",
+            "run.end_time=0.3",
+            "run.pair_precision=\"F64\"",
+        ],
+    );
+}
+
+#[test]
 fn sloshing_81_across_gauges_match_the_stored_run() {
+    check_against_stored(
+        "sloshing_81_0.5s_f32",
+        "sloshing.toml",
+        &["resolution.spacing=0.004938", "run.end_time=0.5"],
+    );
+}
+
+#[test]
+fn sloshing_81_across_gauges_in_f64_match_the_stored_run() {
     check_against_stored(
         "sloshing_81_0.5s",
         "sloshing.toml",
-        &["resolution.spacing=0.004938", "run.end_time=0.5"],
+        &[
+            "resolution.spacing=0.004938",
+            "run.end_time=0.5",
+            "run.pair_precision=\"F64\"",
+        ],
     );
 }
 

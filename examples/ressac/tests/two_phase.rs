@@ -370,6 +370,7 @@ fn two_phase_dam_break_front_follows_the_single_phase_one_and_martin_moyce() {
         let mut overrides = overrides.clone();
         if air {
             overrides.push("air.eos={type=\"Tait\", gamma=1.4}".into());
+            overrides.push("run.pair_precision=\"F64\"".into());
         }
         let scene = load_scene(&scenes().join("dam_break.toml"), &overrides).unwrap();
         assert_eq!(scene.air.is_some(), air);

@@ -91,6 +91,8 @@ pub fn sph_sets() -> Vec<(&'static str, Vec<String>)> {
 pub fn air_set() -> Vec<String> {
     let mut set = crate::recommended_set().expect("the embedded recommended set parses");
     set.push("air.eos={type=\"Tait\", gamma=1.4}".into());
+    // The two-phase pass evaluates its pairs in f64 only.
+    set.push("run.pair_precision=\"F64\"".into());
     set.push(format!("output.surface_times={AIR_POCKET_TIMES:?}"));
     // The pocket's life (it closes near 0.35 s); the rest of the full matrix's 1 s would
     // double the set's cost (a/40 to 0.45 s: 27 min on two cores).
@@ -377,6 +379,8 @@ pub struct ValidateOptions {
     /// Also run the stability suite (a short subset in quick mode) for the report's
     /// stability section.
     pub stability: bool,
+    /// Scene overrides added to every SPH run after its set (`ressac validate --set`).
+    pub sph_overrides: Vec<String>,
 }
 
 impl ValidateOptions {
@@ -387,6 +391,7 @@ impl ValidateOptions {
             threads: None,
             reuse: false,
             stability: true,
+            sph_overrides: Vec::new(),
         }
     }
 }
@@ -411,8 +416,9 @@ pub fn validate(
 ) -> Result<ValidationOutcome, CliError> {
     create_output_dir(out)?;
     let mut specs = matrix(options.mode);
-    if let Some(threads) = options.threads {
-        for spec in specs.iter_mut().filter(|s| s.method == "sph") {
+    for spec in specs.iter_mut().filter(|s| s.method == "sph") {
+        spec.overrides.extend(options.sph_overrides.iter().cloned());
+        if let Some(threads) = options.threads {
             spec.overrides.push(format!("run.threads={threads}"));
         }
     }

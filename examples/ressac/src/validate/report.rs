@@ -93,6 +93,18 @@ fn introduction(md: &mut String, options: &ValidateOptions, results: &[RunResult
         None => format!("all {cores} cores"),
     };
     let _ = writeln!(md, "{} runs on a machine with {cores} cores: {:.0} s of run wall time in all, this command {:.0} s{reuse}. SPH runs used {threads}. Every run folder is beside this file.\n", results.len(), run_time, total);
+    if !options.sph_overrides.is_empty() {
+        let listed: Vec<String> = options
+            .sph_overrides
+            .iter()
+            .map(|o| format!("`{o}`"))
+            .collect();
+        let _ = writeln!(
+            md,
+            "Every SPH run with `--set` {} after its set.\n",
+            listed.join(", ")
+        );
+    }
     let _ = writeln!(md, "## Error definitions\n");
     for definition in ERROR_DEFINITIONS {
         let _ = writeln!(md, "- {definition}");
