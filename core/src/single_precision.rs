@@ -284,11 +284,7 @@ impl<K: Kernel, Vis, Diff> SinglePrecisionPass<K, Vis, Diff> {
                 data, &context, range, r2_max, &mut batch, &mut count, &mut sums, shared,
             );
         }
-        let whole = count / LANES32 * LANES32;
-        for group in batch[..whole].chunks_exact(LANES32) {
-            let group: &[u32; LANES32] = group.try_into().expect("eight slots");
-            self.add_pairs(data, &context, group, LANES32, &mut sums, shared);
-        }
+        let whole = self.add_whole_groups(data, &context, &batch[..count], &mut sums, shared);
         let rest = count - whole;
         if rest > 0 {
             let mut group = [i as u32; LANES32];
@@ -367,13 +363,33 @@ impl<K: Kernel, Vis, Diff> SinglePrecisionPass<K, Vis, Diff> {
         if *count < PAIR_BATCH {
             return;
         }
-        let whole = *count / LANES32 * LANES32;
-        for group in batch[..whole].chunks_exact(LANES32) {
+        let whole = self.add_whole_groups(data, i, &batch[..*count], sums, shared);
+        batch.copy_within(whole..*count, 0);
+        *count -= whole;
+    }
+
+    /// Evaluates the whole groups of eight at the front of `batch`; returns how many pairs
+    /// they hold.
+    #[inline(always)]
+    fn add_whole_groups<V: Vector>(
+        &self,
+        data: &SweepData<V>,
+        i: &SingleContext<V>,
+        batch: &[u32],
+        sums: &mut SingleSums<V>,
+        shared: &SharedSums<V>,
+    ) -> usize
+    where
+        Vis: ViscosityTerm<V>,
+        Diff: DiffusionTerm<V>,
+    {
+        let groups = batch.chunks_exact(LANES32);
+        let whole = batch.len() - groups.remainder().len();
+        for group in groups {
             let group: &[u32; LANES32] = group.try_into().expect("eight slots");
             self.add_pairs(data, i, group, LANES32, sums, shared);
         }
-        batch.copy_within(whole..*count, 0);
-        *count -= whole;
+        whole
     }
 
     /// The pairs (i, j_k) of a group of eight, the first `valid` of them real: i's shares
