@@ -29,7 +29,7 @@
 //! [`ForceSpec::build`] turns a run-time choice into one concrete loop.
 
 use crate::kernel::{Kernel, KernelEval};
-use crate::lanes::{F64s, VLanes, LANES, LANES_ARE_VECTORS};
+use crate::lanes::{compaction_table, F64s, VLanes, LANES, LANES_ARE_VECTORS};
 use crate::neighbours::{CellBlock, CellGrid, ParticleSet};
 use crate::pair_terms::{
     ArtificialViscosity, DensityDiffusion, DiffusionChoice, DiffusionTerm, LaminarViscosity,
@@ -175,24 +175,8 @@ pub(crate) fn lane_part(len: usize) -> usize {
     }
 }
 
-/// For each mask of LANES comparisons (bit k: lane k inside), the lanes that are set, in
-/// order (the candidates of a group that a scan keeps), then zeros.
-const COMPACTED_LANES: [[u32; LANES]; 1 << LANES] = {
-    let mut table = [[0u32; LANES]; 1 << LANES];
-    let mut mask = 0;
-    while mask < (1 << LANES) {
-        let (mut slot, mut lane) = (0, 0);
-        while lane < LANES {
-            if mask & (1 << lane) != 0 {
-                table[mask][slot] = lane as u32;
-                slot += 1;
-            }
-            lane += 1;
-        }
-        mask += 1;
-    }
-    table
-};
+/// The compaction of a group of LANES candidates ([`compaction_table`]).
+const COMPACTED_LANES: [[u8; LANES]; 1 << LANES] = compaction_table::<LANES, { 1 << LANES }>();
 
 /// Appends to `batch[*count..]` the particles of `range` within `r2_max` of `x_i`, their
 /// distances computed LANES at a time (the candidates of a cell row are contiguous), and
@@ -221,7 +205,7 @@ pub(crate) fn scan_candidates<V: Vector>(
         let compacted = &COMPACTED_LANES[inside as usize];
         let slots = &mut batch[*count..*count + LANES];
         for k in 0..LANES {
-            slots[k] = j as u32 + compacted[k];
+            slots[k] = j as u32 + u32::from(compacted[k]);
         }
         *count += inside.count_ones() as usize;
         j += LANES;

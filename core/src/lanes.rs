@@ -118,6 +118,27 @@ impl F64s {
     }
 }
 
+/// For each mask of `N` comparisons (`M` = 2^N masks; bit k: lane k inside), the lanes that
+/// are set, in order, then zeros: a candidate scan writes all `N` slots of a group and
+/// counts only the kept ones (the `f64` and `f32` sweeps' compaction).
+pub(crate) const fn compaction_table<const N: usize, const M: usize>() -> [[u8; N]; M] {
+    assert!(M == 1 << N);
+    let mut table = [[0u8; N]; M];
+    let mut mask = 0;
+    while mask < M {
+        let (mut slot, mut lane) = (0, 0);
+        while lane < N {
+            if mask & (1 << lane) != 0 {
+                table[mask][slot] = lane as u8;
+                slot += 1;
+            }
+            lane += 1;
+        }
+        mask += 1;
+    }
+    table
+}
+
 #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
 impl F64s {
     /// The AVX register (for the conversions of [`crate::lanes32`]).

@@ -4,7 +4,7 @@
 //! The counterpart of [`crate::lanes`] at half the width per value: an [`F32s`] holds
 //! [`LANES32`] = 8 pairs' values, one 256-bit register on x86-64 with AVX2 (the workspace
 //! builds for the CPU it is built on, `.cargo/config.toml`), an array of eight elsewhere.
-//! Vectors are structure of arrays ([`VLanes32`], one [`F32s`] per axis), and the gathers
+//! Vectors are structure of arrays ([`VLanes32`], one [`F32s`] per axis), and the loads
 //! read the structure-of-arrays copies the single-precision pass makes of the particle
 //! fields. Sums leave the lanes in `f64` ([`F32s::sum_lanes`], a fixed order), so a
 //! particle's total is added up in double precision.
@@ -48,15 +48,6 @@ impl F32s {
     #[inline(always)]
     pub fn load(field: &[f32]) -> Self {
         Self(backend::load(&field[..LANES32]))
-    }
-
-    /// Lane k is `field[js[k]]`.
-    #[inline(always)]
-    pub fn gather(field: &[f32], js: &[u32; LANES32]) -> Self {
-        let last = js.iter().copied().max().unwrap_or(0) as usize;
-        assert!(last < field.len(), "f32 gather outside the field");
-        // SAFETY: every index is below `field.len()` (checked above).
-        Self(unsafe { backend::gather(field, js) })
     }
 
     /// The four lanes of `low` then the four of `high`, rounded to `f32`.
@@ -229,17 +220,6 @@ mod avx2 {
         unsafe { _mm256_loadu_ps(values.as_ptr()) }
     }
     /// # Safety
-    /// Every index is below `field.len()`.
-    #[inline(always)]
-    pub(super) unsafe fn gather(field: &[f32], js: &[u32; 8]) -> Lanes {
-        // SAFETY: the indices are in bounds (the caller's guarantee) and below 2³¹ (the
-        // particle count is a u32 well below it).
-        unsafe {
-            let index = _mm256_loadu_si256(js.as_ptr() as *const __m256i);
-            _mm256_i32gather_ps::<4>(field.as_ptr(), index)
-        }
-    }
-    /// # Safety
     /// Every index is below `records.len()`.
     #[inline(always)]
     pub(super) unsafe fn gather_records(records: &[[f32; 8]], js: &[u32; 8]) -> [Lanes; 8] {
@@ -352,12 +332,6 @@ mod portable {
         std::array::from_fn(|k| values[k])
     }
     /// # Safety
-    /// Every index is below `field.len()`.
-    #[inline(always)]
-    pub(super) unsafe fn gather(field: &[f32], js: &[u32; 8]) -> Lanes {
-        std::array::from_fn(|k| field[js[k] as usize])
-    }
-    /// # Safety
     /// Every index is below `records.len()`.
     #[inline(always)]
     pub(super) unsafe fn gather_records(records: &[[f32; 8]], js: &[u32; 8]) -> [Lanes; 8] {
@@ -431,7 +405,7 @@ pub fn gather_records(records: &[[f32; LANES32]], js: &[u32; LANES32]) -> [F32s;
 }
 
 /// A particle field of vectors in single precision, one array per axis (the layout the
-/// gathers and loads of [`VLanes32`] read).
+/// loads of [`VLanes32`] read).
 #[derive(Clone, Debug, Default)]
 pub struct AxisArrays {
     /// Axis a's components, particle by particle (the unused axes are empty).
@@ -506,16 +480,6 @@ impl<V: Vector> VLanes32<V> {
         let mut axes = [F32s::splat(0.0); 3];
         for (axis, lanes) in axes.iter_mut().enumerate().take(V::DIM) {
             *lanes = F32s::narrow(low.axis(axis), high.axis(axis));
-        }
-        Self::from_axes(axes)
-    }
-
-    /// Lane k is vector k of the batch `js` of `field`.
-    #[inline(always)]
-    pub fn gather(field: &AxisArrays, js: &[u32; LANES32]) -> Self {
-        let mut axes = [F32s::splat(0.0); 3];
-        for (axis, lanes) in axes.iter_mut().enumerate().take(V::DIM) {
-            *lanes = F32s::gather(&field.axes[axis], js);
         }
         Self::from_axes(axes)
     }
@@ -639,7 +603,7 @@ mod tests {
     }
 
     #[test]
-    fn gathers_and_loads_give_each_lane_its_vector() {
+    fn loads_give_each_lane_its_vector() {
         let planar: Vec<DVec2> = (0..11)
             .map(|k| DVec2::new(k as f64, -0.5 * k as f64))
             .collect();
@@ -647,15 +611,15 @@ mod tests {
         let (mut planar32, mut spatial32) = (AxisArrays::default(), AxisArrays::default());
         planar32.fill_from(&planar, DVec2::new(1.0, 0.0));
         spatial32.fill_from(&spatial, DVec3::ZERO);
-        let js = [7, 0, 10, 3, 3, 9, 1, 2];
-        let gathered = VLanes32::<DVec2>::gather(&planar32, &js).to_vectors();
-        let loaded = VLanes32::<DVec2>::load(&planar32, 2);
-        let gathered_3d = VLanes32::<DVec3>::gather(&spatial32, &js);
+        let loaded = VLanes32::<DVec2>::load(&planar32, 2).to_vectors();
+        let loaded_3d = VLanes32::<DVec3>::load(&spatial32, 3);
         for k in 0..LANES32 {
-            let j = js[k] as usize;
-            assert_eq!(gathered[k], planar[j] - DVec2::new(1.0, 0.0));
-            assert_eq!(loaded.lane(k), planar[2 + k] - DVec2::new(1.0, 0.0));
-            assert_eq!(gathered_3d.lane(k), spatial[j]);
+            assert_eq!(loaded[k], planar[2 + k] - DVec2::new(1.0, 0.0));
+            assert_eq!(loaded_3d.lane(k), spatial[3 + k]);
         }
+        // The padding after the particles: a load may start at the last one.
+        let tail = VLanes32::<DVec2>::load(&planar32, 10);
+        assert_eq!(tail.lane(0), planar[10] - DVec2::new(1.0, 0.0));
+        assert!(tail.lane(1).x.is_nan());
     }
 }

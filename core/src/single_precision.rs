@@ -26,7 +26,7 @@ use crate::force::{
     MIN_CHUNK, PAIR_BATCH,
 };
 use crate::kernel::Kernel;
-use crate::lanes::{VLanes, LANES};
+use crate::lanes::{compaction_table, VLanes, LANES};
 use crate::lanes32::{gather_records, AxisArrays, F32s, VLanes32, LANES32};
 use crate::neighbours::CellBlock;
 use crate::pair_terms::{DiffusionTerm, PairLanes32, ViscosityTerm};
@@ -90,7 +90,13 @@ impl SingleFields {
     /// Particle k's position (relative to the origin) in every lane.
     #[inline(always)]
     fn position_lanes<V: Vector>(&self, k: usize) -> VLanes32<V> {
-        VLanes32::splat_vector(V::from_fn(|axis| f64::from(self.position.axes[axis][k])))
+        VLanes32::from_axes(std::array::from_fn(|axis| {
+            F32s::splat(if axis < V::DIM {
+                self.position.axes[axis][k]
+            } else {
+                0.0
+            })
+        }))
     }
 }
 
@@ -130,24 +136,9 @@ struct SingleSums<V: Vector> {
     pairs: u32,
 }
 
-/// For each mask of 8 comparisons (bit k: lane k inside), the lanes that are set, in order,
-/// then zeros (the compaction of [`crate::force`]'s candidate scan, for eight lanes).
-const COMPACTED_LANES32: [[u8; LANES32]; 1 << LANES32] = {
-    let mut table = [[0u8; LANES32]; 1 << LANES32];
-    let mut mask = 0;
-    while mask < (1 << LANES32) {
-        let (mut slot, mut lane) = (0, 0);
-        while lane < LANES32 {
-            if mask & (1 << lane) != 0 {
-                table[mask][slot] = lane as u8;
-                slot += 1;
-            }
-            lane += 1;
-        }
-        mask += 1;
-    }
-    table
-};
+/// The compaction of a group of eight candidates ([`compaction_table`]).
+const COMPACTED_LANES32: [[u8; LANES32]; 1 << LANES32] =
+    compaction_table::<LANES32, { 1 << LANES32 }>();
 
 /// [`FusedPass`] with its fluid–fluid pairs in single precision (module docs).
 pub struct SinglePrecisionPass<K: Kernel, Vis, Diff> {
