@@ -30,7 +30,7 @@
 
 use crate::kernel::{Kernel, KernelEval};
 use crate::lanes::{compaction_table, F64s, VLanes, LANES, LANES_ARE_VECTORS};
-use crate::neighbours::{CellBlock, CellGrid, ParticleSet};
+use crate::neighbours::{CandidateRows, CellBlock, CellGrid, ParticleSet};
 use crate::pair_terms::{
     ArtificialViscosity, DensityDiffusion, DiffusionChoice, DiffusionTerm, LaminarViscosity,
     NoDiffusion, NoViscosity, PairData, PairLanes, ViscosityChoice, ViscosityTerm, WallFriction,
@@ -116,7 +116,7 @@ pub(crate) fn half_stencil_pass<V: Vector>(
     input: &PassInput<V>,
     output: &mut PassOutput<V>,
     sweep_block: impl Fn(&CellBlock, &SharedSums<V>) -> f64 + Sync,
-    finish: impl Fn(usize, (V, f64, u32)) -> (V, f64, PassStats) + Sync,
+    finish: impl Fn(usize, (V, f64, u32), &mut CandidateRows) -> (V, f64, PassStats) + Sync,
 ) -> PassStats {
     let nf = input.fluid_count;
     let acceleration = &mut output.acceleration[..nf];
@@ -142,12 +142,12 @@ pub(crate) fn half_stencil_pass<V: Vector>(
         .enumerate()
         .with_min_len(MIN_CHUNK)
         .with_max_len(MAX_CHUNK)
-        .fold(PassStats::empty, |stats, (i, ((acc, rate), count))| {
-            let (a, d, s) = finish(i, (*acc, *rate, *count));
+        .map_init(CandidateRows::default, |rows, (i, ((acc, rate), count))| {
+            let (a, d, s) = finish(i, (*acc, *rate, *count), rows);
             *acc = a;
             *rate = d;
             *count = s.min_neighbours.1;
-            stats.merge(s)
+            s
         })
         .reduce(PassStats::empty, PassStats::merge);
     stats.max_signal_speed = stats.max_signal_speed.max(pair_signal);
@@ -675,6 +675,7 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         i: usize,
         input: &PassInput<V>,
         fluid_sums: Option<(V, f64, u32)>,
+        wall_rows: &mut CandidateRows,
     ) -> (V, f64, PassStats)
     where
         Vis: ViscosityTerm<V>,
@@ -711,9 +712,11 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
             let mut lanes = LaneSums::zero();
             let mut batch = [0u32; PAIR_BATCH + LANES];
             let mut count = 0usize;
-            input
-                .grid
-                .for_each_candidate_range(x_i, ParticleSet::Boundary, |range| {
+            input.grid.for_each_candidate_range_cached(
+                x_i,
+                ParticleSet::Boundary,
+                wall_rows,
+                |range| {
                     scan_candidates(
                         input.position,
                         range,
@@ -727,7 +730,8 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
                             )
                         },
                     );
-                });
+                },
+            );
             let last = &batch[..count];
             self.evaluate_wall_batch(input, &particle, x_i, last, &mut sums, &mut lanes);
             sums.absorb(&lanes);
@@ -1135,7 +1139,7 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
             input,
             output,
             |block, shared| self.sweep_block(input, block, shared),
-            |i, sweep| self.fluid_particle(i, input, Some(sweep)),
+            |i, sweep, wall_rows| self.fluid_particle(i, input, Some(sweep), wall_rows),
         )
     }
 
@@ -1198,12 +1202,12 @@ where
                 .enumerate()
                 .with_min_len(MIN_CHUNK)
                 .with_max_len(MAX_CHUNK)
-                .fold(PassStats::empty, |stats, (i, ((acc, rate), count))| {
-                    let (a, d, s) = self.fluid_particle(i, input, None);
+                .map_init(CandidateRows::default, |rows, (i, ((acc, rate), count))| {
+                    let (a, d, s) = self.fluid_particle(i, input, None, rows);
                     *acc = a;
                     *rate = d;
                     *count = s.min_neighbours.1;
-                    stats.merge(s)
+                    s
                 })
                 .reduce(PassStats::empty, PassStats::merge)
         };

@@ -1,10 +1,12 @@
 //! Neighbour search.
 //!
 //! The default is a cell-linked list with particles *sorted by cell*: the grid's cells have
-//! the size of the kernel support (plus a small margin), each set of particles (fluid, then
-//! boundary) is stored in cell order, and the candidates of a particle are the particles of
-//! the 3^d surrounding cells. Because cells are numbered x-fastest, the three cells of a row
-//! hold one contiguous range of particles: a query visits 3 ranges in 2D and 9 in 3D.
+//! the size of the kernel support (plus a small margin) divided by the grid's *reach* n
+//! (`run.cells_per_support`, 2 by default), each set of particles (fluid, then boundary) is
+//! stored in cell order, and the candidates of a particle are the particles of the
+//! `(2n + 1)^d` surrounding cells. Because cells are numbered x-fastest, the `2n + 1` cells of
+//! a row hold one contiguous range of particles: a query visits `2n + 1` ranges in 2D and
+//! `(2n + 1)²` in 3D. Finer cells (larger n) hold fewer candidates outside the support.
 //!
 //! The margin lets a neighbour list built at the start of a step stay exact during the
 //! step's sub-stages, as long as no particle moves more than `margin / 2` within a step.
@@ -30,6 +32,9 @@ pub struct CellGrid {
     inv_cell_size: f64,
     dims: [usize; 3],
     dim: usize,
+    /// Cells per support radius along each axis: a query visits the `(2 reach + 1)^d` cells
+    /// around its own ([`CellGrid::with_reach`]).
+    reach: usize,
     /// `fluid_start[c]..fluid_start[c + 1]` are the fluid particles of cell c.
     fluid_start: Vec<u32>,
     /// Same for boundary particles (global indices, offset by the fluid count).
@@ -47,6 +52,33 @@ pub enum ParticleSet {
     Boundary,
 }
 
+/// The most rows of cells a query visits: `(2 reach + 1)²` in 3D.
+const MAX_ROWS: usize = (2 * MAX_REACH + 1) * (2 * MAX_REACH + 1);
+
+/// The non-empty candidate rows of the last cell a run of queries fell in
+/// ([`CellGrid::for_each_candidate_range_cached`]). Particles sorted by cell come in runs of
+/// one cell, whose queries visit the same rows: the rows are looked up once per run, and a
+/// particle far from every candidate (a wall particle deep in the wall, a fluid particle far
+/// from the walls) costs one comparison instead of a lookup per row. A cache holds ranges
+/// of one sort of one grid: start a new one (`CandidateRows::default()`) for each pass.
+#[derive(Clone, Debug)]
+pub struct CandidateRows {
+    /// The cell's coordinates and set, or `None` before the first query.
+    key: Option<([i64; 3], ParticleSet)>,
+    count: usize,
+    rows: [(u32, u32); MAX_ROWS],
+}
+
+impl Default for CandidateRows {
+    fn default() -> Self {
+        Self {
+            key: None,
+            count: 0,
+            rows: [(0, 0); MAX_ROWS],
+        }
+    }
+}
+
 impl CellGrid {
     /// A grid covering the box `[lower, upper]` with cells of at least `cell_size`.
     ///
@@ -56,6 +88,22 @@ impl CellGrid {
     /// gets here with such values: its checks refuse them first (`resolution.spacing`, the
     /// tank, the memory estimate).
     pub fn new<V: Vector>(lower: V, upper: V, cell_size: f64) -> Self {
+        Self::with_reach(lower, upper, cell_size, 1)
+    }
+
+    /// A grid covering the box `[lower, upper]` whose queries reach `reach` cells each way:
+    /// for a support radius R, cells of at least R / `reach`. Finer cells hold fewer
+    /// candidates outside the support (in 2D, the half stencil's area falls from 4.5 cells
+    /// of R² to 12.5 of R²/4, 0.69 of it; in 3D from 13.5 R³ to 62.5 R³/8, 0.58) for more,
+    /// shorter rows of cells to visit.
+    ///
+    /// # Panics
+    /// As [`CellGrid::new`], and when `reach` is not 1 to [`MAX_REACH`].
+    pub fn with_reach<V: Vector>(lower: V, upper: V, cell_size: f64, reach: usize) -> Self {
+        assert!(
+            (1..=MAX_REACH).contains(&reach),
+            "CellGrid::with_reach: reach {reach} is not 1 to {MAX_REACH}"
+        );
         assert!(
             cell_size.is_finite() && cell_size > 0.0,
             "CellGrid::new: cell size {cell_size} is not a positive number"
@@ -89,6 +137,7 @@ impl CellGrid {
             inv_cell_size: 1.0 / cell_size,
             dims,
             dim: V::DIM,
+            reach,
             fluid_start: vec![0; cells + 1],
             boundary_start: vec![0; cells + 1],
             next_slot: vec![0; cells],
@@ -121,6 +170,11 @@ impl CellGrid {
     /// Number of cells.
     pub fn cell_count(&self) -> usize {
         self.dims.iter().product()
+    }
+
+    /// Cells per support radius along each axis ([`CellGrid::with_reach`]).
+    pub fn reach(&self) -> usize {
+        self.reach
     }
 
     /// Edge length of a cell.
@@ -192,14 +246,17 @@ impl CellGrid {
             ParticleSet::Boundary => &mut self.boundary_start[..],
         };
         let next_slot = &mut self.next_slot[..];
-        // Particles per cell, in next_slot.
+        // Particles per cell, in next_slot. The particles are in the previous step's cell
+        // order, so equal cells come in runs: one addition per run, not a chain of
+        // increments of the same counter (each waiting for the store before it).
         next_slot.fill(0);
-        for (i, &c) in cell_of_particle.iter().enumerate() {
-            if c == OUTSIDE {
-                return Err(i);
+        for_each_run(cell_of_particle, |first, cell, len| {
+            if cell == OUTSIDE {
+                return Err(first);
             }
-            next_slot[c as usize] += 1;
-        }
+            next_slot[cell as usize] += len as u32;
+            Ok(())
+        })?;
         // Exclusive prefix sum with the running total in a register (a sum through memory,
         // `start[c + 1] += start[c]`, made each cell wait for the previous store).
         let mut total = 0u32;
@@ -214,16 +271,20 @@ impl CellGrid {
         order.resize(positions.len(), 0);
         // Stable scatter: particles keep their relative order inside a cell, so the result
         // does not depend on threads or history beyond the previous order.
-        for (i, &c) in cell_of_particle.iter().enumerate() {
-            let slot = &mut next_slot[c as usize];
-            order[*slot as usize] = i as u32;
-            *slot += 1;
-        }
+        let _ = for_each_run(cell_of_particle, |first, cell, len| {
+            let slot = &mut next_slot[cell as usize];
+            let to = *slot as usize;
+            for (k, entry) in order[to..to + len].iter_mut().enumerate() {
+                *entry = (first + k) as u32;
+            }
+            *slot += len as u32;
+            Ok::<(), usize>(())
+        });
         Ok(())
     }
 
     /// Calls `visit(range)` for each contiguous range of candidate neighbours of the point `p`
-    /// in `set` (the particles of the 3^d cells around it).
+    /// in `set` (the particles of the `(2 reach + 1)^d` cells around it).
     #[inline(always)]
     pub fn for_each_candidate_range<V: Vector>(
         &self,
@@ -239,18 +300,19 @@ impl CellGrid {
         let nx = self.dims[0] as i64;
         let ny = self.dims[1] as i64;
         let nz = self.dims[2] as i64;
-        let x0 = (c[0] - 1).clamp(0, nx - 1) as usize;
-        let x1 = (c[0] + 1).clamp(0, nx - 1) as usize;
-        if c[0] < -1 || c[0] > nx {
+        let r = self.reach as i64;
+        let x0 = (c[0] - r).clamp(0, nx - 1) as usize;
+        let x1 = (c[0] + r).clamp(0, nx - 1) as usize;
+        if c[0] < -r || c[0] >= nx + r {
             return;
         }
         let (z_lo, z_hi) = if self.dim == 3 {
-            (c[2] - 1, c[2] + 1)
+            (c[2] - r, c[2] + r)
         } else {
             (0, 0)
         };
         for z in z_lo.max(0)..=z_hi.min(nz - 1) {
-            for y in (c[1] - 1).max(0)..=(c[1] + 1).min(ny - 1) {
+            for y in (c[1] - r).max(0)..=(c[1] + r).min(ny - 1) {
                 let row = (z as usize * self.dims[1] + y as usize) * self.dims[0];
                 let first = start[row + x0] as usize;
                 let last = start[row + x1 + 1] as usize;
@@ -259,6 +321,55 @@ impl CellGrid {
                 }
             }
         }
+    }
+
+    /// [`CellGrid::for_each_candidate_range`] through the rows of `cache`, looked up again
+    /// only when `p` lies in another cell than the last query's: the same ranges in the
+    /// same order.
+    #[inline(always)]
+    pub fn for_each_candidate_range_cached<V: Vector>(
+        &self,
+        p: V,
+        set: ParticleSet,
+        cache: &mut CandidateRows,
+        mut visit: impl FnMut(Range<usize>),
+    ) {
+        let key = (self.coords(p), set);
+        if cache.key != Some(key) {
+            let mut count = 0;
+            self.for_each_candidate_range(p, set, |range| {
+                cache.rows[count] = (range.start as u32, range.end as u32);
+                count += 1;
+            });
+            cache.count = count;
+            cache.key = Some(key);
+        }
+        for &(first, last) in &cache.rows[..cache.count] {
+            visit(first as usize..last as usize);
+        }
+    }
+
+    /// [`CellGrid::for_each_neighbour`] through the rows of `cache`
+    /// ([`CellGrid::for_each_candidate_range_cached`]).
+    #[inline(always)]
+    pub fn for_each_neighbour_cached<V: Vector>(
+        &self,
+        p: V,
+        positions: &[V],
+        radius_squared: f64,
+        set: ParticleSet,
+        cache: &mut CandidateRows,
+        mut visit: impl FnMut(usize, V, f64),
+    ) {
+        self.for_each_candidate_range_cached(p, set, cache, |range| {
+            for j in range {
+                let d = p - positions[j];
+                let r2 = d.norm_squared();
+                if r2 < radius_squared {
+                    visit(j, d, r2);
+                }
+            }
+        });
     }
 
     /// Calls `visit(j, x_i − x_j, r²)` for every particle j of `set` within `radius` of `p`.
@@ -293,51 +404,65 @@ pub struct CellBlock {
     pub hi: [usize; 3],
 }
 
-/// Cells of a half-sweep block along x (and along y in 3D). Two is the least for which the
-/// blocks of one colour write disjoint particles (see [`CellGrid::half_sweep_phases`]). It is
-/// a constant, not a function of the thread count, so that the order in which a particle's
-/// pair contributions are added is the same on any number of threads.
-const BLOCK_CELLS: usize = 2;
+/// Reaches of a half-sweep block along x (and along y in 3D): a block is `BLOCK_REACHES ×
+/// reach` cells wide there and `reach` cells along the last axis. Two is the least for
+/// which the blocks of one colour write disjoint particles (see
+/// [`CellGrid::half_sweep_phases`]). It is a constant, not a function of the thread count,
+/// so that the order in which a particle's pair contributions are added is the same on any
+/// number of threads.
+const BLOCK_REACHES: usize = 2;
+
+/// The largest reach a grid may have ([`CellGrid::with_reach`]).
+pub const MAX_REACH: usize = 3;
+
+/// The most ranges of cells ahead a particle of the half-stencil sweep has: `reach` rows of
+/// its own plane and `reach (2 reach + 1)` rows of the planes ahead (3D).
+const MAX_AHEAD: usize = MAX_REACH + MAX_REACH * (2 * MAX_REACH + 1);
 
 impl CellGrid {
     /// The half-stencil sweep of the fluid set: visiting, for the particles of each cell,
     /// the later particles of their own cell and the particles of the cells "ahead" of it
-    /// (x + 1 in its row; the three cells x − 1..x + 1 of the next row; in 3D also the nine
-    /// cells of the next plane) meets every pair of the 3^d stencil exactly once.
+    /// (x + 1..x + reach in its row; the cells x − reach..x + reach of the next `reach`
+    /// rows; in 3D also the `(2 reach + 1)²` cells of each of the next `reach` planes)
+    /// meets every pair of the stencil exactly once.
     ///
-    /// The blocks ([`BLOCK_CELLS`] cells along x, and along y in 3D, one cell along the last
-    /// axis) are returned by colour: 4 colours in 2D, 8 in 3D (the parity of the block index
-    /// on each axis). A block's sweep writes only to the particles of its cells and of the
-    /// cells ahead of them: x from `lo − 1` to `hi`, y from `lo − 1` to `hi` in 3D, and the
-    /// last axis `lo..=lo + 1`. Two blocks of one colour are two blocks apart on some axis,
-    /// so these sets do not overlap: the blocks of one colour can run in parallel, each
-    /// writing its neighbours' sums directly. Blocks without fluid particles are left out.
+    /// The blocks ([`BLOCK_REACHES`] × reach cells along x, and along y in 3D, `reach`
+    /// cells along the last axis) are returned by colour: 4 colours in 2D, 8 in 3D (the
+    /// parity of the block index on each axis). A block's sweep writes only to the
+    /// particles of its cells and of the cells ahead of them: x from `lo − reach` to
+    /// `hi − 1 + reach`, the same for y in 3D, and the last axis `lo` to `hi − 1 + reach`.
+    /// Two blocks of one colour are two blocks apart on some axis, so these sets do not
+    /// overlap: the blocks of one colour can run in parallel, each writing its neighbours'
+    /// sums directly. Blocks without fluid particles are left out.
     pub fn half_sweep_phases(&self) -> Vec<Vec<CellBlock>> {
         let [nx, ny, nz] = self.dims;
-        let (by, layers) = if self.dim == 3 {
-            (BLOCK_CELLS, nz)
+        let width = BLOCK_REACHES * self.reach;
+        let thickness = self.reach;
+        let (layers, blocks_y) = if self.dim == 3 {
+            (nz.div_ceil(thickness), ny.div_ceil(width))
         } else {
-            (1, ny)
+            (ny.div_ceil(thickness), 1)
         };
-        let blocks_x = nx.div_ceil(BLOCK_CELLS);
-        let blocks_y = if self.dim == 3 { ny.div_ceil(by) } else { 1 };
+        let blocks_x = nx.div_ceil(width);
         let colours = if self.dim == 3 { 8 } else { 4 };
         let mut phases = vec![Vec::new(); colours];
         for layer in 0..layers {
             for block_y in 0..blocks_y {
                 for block_x in 0..blocks_x {
-                    let lo_x = block_x * BLOCK_CELLS;
-                    let hi_x = (lo_x + BLOCK_CELLS).min(nx);
+                    let lo_x = block_x * width;
+                    let hi_x = (lo_x + width).min(nx);
                     let block = if self.dim == 3 {
-                        let lo_y = block_y * by;
+                        let lo_y = block_y * width;
+                        let lo_z = layer * thickness;
                         CellBlock {
-                            lo: [lo_x, lo_y, layer],
-                            hi: [hi_x, (lo_y + by).min(ny), layer + 1],
+                            lo: [lo_x, lo_y, lo_z],
+                            hi: [hi_x, (lo_y + width).min(ny), (lo_z + thickness).min(nz)],
                         }
                     } else {
+                        let lo_y = layer * thickness;
                         CellBlock {
-                            lo: [lo_x, layer, 0],
-                            hi: [hi_x, layer + 1, 1],
+                            lo: [lo_x, lo_y, 0],
+                            hi: [hi_x, (lo_y + thickness).min(ny), 1],
                         }
                     };
                     if !self.block_has_fluid(&block) {
@@ -374,9 +499,9 @@ impl CellGrid {
 
     /// The half-stencil sweep of one block: calls `visit(i, own, ahead)` for every fluid
     /// particle i of the block's cells, in index order, where `own` holds the later
-    /// particles of i's cell and of the next cell of its row (`i + 1..`) and `ahead` the
-    /// ranges of the cells ahead ([`CellGrid::half_sweep_phases`]); every fluid pair of
-    /// the stencil appears in exactly one call of one block.
+    /// particles of i's cell and of the next `reach` cells of its row (`i + 1..`) and
+    /// `ahead` the ranges of the cells ahead ([`CellGrid::half_sweep_phases`]); every fluid
+    /// pair of the stencil appears in exactly one call of one block.
     #[inline(always)]
     pub fn for_each_half_stencil(
         &self,
@@ -384,12 +509,13 @@ impl CellGrid {
         mut visit: impl FnMut(usize, Range<usize>, &[Range<usize>]),
     ) {
         let [nx, ny, nz] = self.dims;
-        let mut ahead: [Range<usize>; 4] = [0..0, 0..0, 0..0, 0..0];
+        let r = self.reach;
+        let mut ahead: [Range<usize>; MAX_AHEAD] = std::array::from_fn(|_| 0..0);
         for z in block.lo[2]..block.hi[2] {
             for y in block.lo[1]..block.hi[1] {
                 for x in block.lo[0]..block.hi[0] {
-                    let xl = x.saturating_sub(1);
-                    let xr = (x + 1).min(nx - 1);
+                    let xl = x.saturating_sub(r);
+                    let xr = (x + r).min(nx - 1);
                     let mut count = 0;
                     let mut push = |range: Range<usize>| {
                         if !range.is_empty() {
@@ -397,17 +523,16 @@ impl CellGrid {
                             count += 1;
                         }
                     };
+                    // The next rows of the own plane, then (3D) the rows of the planes ahead.
+                    for yy in y + 1..=(y + r).min(ny - 1) {
+                        push(self.fluid_row(xl, xr, yy, z));
+                    }
                     if self.dim == 3 {
-                        if y + 1 < ny {
-                            push(self.fluid_row(xl, xr, y + 1, z));
-                        }
-                        if z + 1 < nz {
-                            for yy in y.saturating_sub(1)..=(y + 1).min(ny - 1) {
-                                push(self.fluid_row(xl, xr, yy, z + 1));
+                        for zz in z + 1..=(z + r).min(nz - 1) {
+                            for yy in y.saturating_sub(r)..=(y + r).min(ny - 1) {
+                                push(self.fluid_row(xl, xr, yy, zz));
                             }
                         }
-                    } else if y + 1 < ny {
-                        push(self.fluid_row(xl, xr, y + 1, 0));
                     }
                     let cell = self.fluid_row(x, x, y, z);
                     let own_end = self.fluid_row(x, xr, y, z).end;
@@ -438,18 +563,19 @@ impl CellGrid {
     /// cells ahead of them (the disjointness of one colour's blocks is tested on these).
     pub fn half_sweep_write_set(&self, block: &CellBlock) -> Vec<Range<usize>> {
         let [nx, ny, nz] = self.dims;
-        let x0 = block.lo[0].saturating_sub(1);
-        let x1 = block.hi[0].min(nx - 1);
+        let r = self.reach;
+        let x0 = block.lo[0].saturating_sub(r);
+        let x1 = (block.hi[0] - 1 + r).min(nx - 1);
         let mut ranges = Vec::new();
         let (y_lo, y_hi, z_lo, z_hi) = if self.dim == 3 {
             (
-                block.lo[1].saturating_sub(1),
-                block.hi[1].min(ny - 1),
+                block.lo[1].saturating_sub(r),
+                (block.hi[1] - 1 + r).min(ny - 1),
                 block.lo[2],
-                (block.lo[2] + 1).min(nz - 1),
+                (block.hi[2] - 1 + r).min(nz - 1),
             )
         } else {
-            (block.lo[1], (block.lo[1] + 1).min(ny - 1), 0, 0)
+            (block.lo[1], (block.hi[1] - 1 + r).min(ny - 1), 0, 0)
         };
         for z in z_lo..=z_hi {
             for y in y_lo..=y_hi {
@@ -555,6 +681,26 @@ pub fn cell_list_pairs<V: Vector>(points: &[V], radius: f64) -> Vec<(usize, usiz
     }
     pairs.sort_unstable();
     pairs
+}
+
+/// Calls `visit(first, cell, len)` for each run of equal entries of `cells` (the run
+/// `first..first + len`), in order; stops at the first error.
+#[inline(always)]
+fn for_each_run<E>(
+    cells: &[u32],
+    mut visit: impl FnMut(usize, u32, usize) -> Result<(), E>,
+) -> Result<(), E> {
+    let mut first = 0;
+    while first < cells.len() {
+        let cell = cells[first];
+        let mut end = first + 1;
+        while end < cells.len() && cells[end] == cell {
+            end += 1;
+        }
+        visit(first, cell, end - first)?;
+        first = end;
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -197,7 +197,7 @@ where
             input,
             output,
             |block, shared| self.sweep_block(input, &data, block, shared),
-            |i, sweep| self.pass.fluid_particle(i, input, Some(sweep)),
+            |i, sweep, wall_rows| self.pass.fluid_particle(i, input, Some(sweep), wall_rows),
         );
         stats.interactions += self.pass.boundary_entries(input, output);
         stats

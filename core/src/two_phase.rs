@@ -34,7 +34,7 @@ use crate::force::{
 };
 use crate::kernel::Kernel;
 use crate::lanes::{F64s, LANES};
-use crate::neighbours::{CellBlock, ParticleSet};
+use crate::neighbours::{CandidateRows, CellBlock, ParticleSet};
 use crate::pair_terms::{DiffusionTerm, ViscosityTerm};
 use crate::particles::AIR_BODY;
 use crate::vector::Vector;
@@ -212,7 +212,13 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
                 }
             },
         );
-        self.add_walls(i, &particle, input, &mut sums);
+        self.add_walls(
+            i,
+            &particle,
+            input,
+            &mut sums,
+            &mut CandidateRows::default(),
+        );
         sums.finish(i, &particle, V::ZERO, 0.0, input)
     }
 
@@ -225,6 +231,7 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         particle: &crate::force::PairContext<V>,
         input: &PassInput<V>,
         sums: &mut TwoPhaseSums<V>,
+        wall_rows: &mut CandidateRows,
     ) where
         Vis: ViscosityTerm<V>,
     {
@@ -236,9 +243,11 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         let r2_max = water.kernel.radius_squared;
         let mut batch = [0u32; PAIR_BATCH + LANES];
         let mut count = 0usize;
-        input
-            .grid
-            .for_each_candidate_range(x_i, ParticleSet::Boundary, |range| {
+        input.grid.for_each_candidate_range_cached(
+            x_i,
+            ParticleSet::Boundary,
+            wall_rows,
+            |range| {
                 scan_candidates(
                     input.position,
                     range,
@@ -248,7 +257,8 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
                     &mut count,
                     |full| self.wall_batch(input, particle, x_i, full, sums),
                 );
-            });
+            },
+        );
         self.wall_batch(input, particle, x_i, &batch[..count], sums);
     }
 
@@ -551,10 +561,10 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
             input,
             output,
             |block, shared| self.sweep_block(input, block, shared),
-            |i, (acceleration, density_rate, count)| {
+            |i, (acceleration, density_rate, count), wall_rows| {
                 let particle = self.water.context(i, input);
                 let mut sums = TwoPhaseSums::new(count);
-                self.add_walls(i, &particle, input, &mut sums);
+                self.add_walls(i, &particle, input, &mut sums, wall_rows);
                 sums.finish(i, &particle, acceleration, density_rate, input)
             },
         )

@@ -172,12 +172,15 @@ fn moved_points_are_still_found_within_the_margin_of_the_last_sort() {
     // The cells are sorted once per step and queried during its stages: points that moved
     // since the sort by less than half the grid's margin (cells of 1.05 radii, as in a
     // scene) must all still be found.
-    moved_points_are_found::<DVec2>(0.2);
-    moved_points_are_found::<DVec3>(0.1);
+    // On grids of 1 to 3 cells per radius, and through the cached rows too.
+    for reach in 1..=3 {
+        moved_points_are_found::<DVec2>(0.2, reach);
+        moved_points_are_found::<DVec3>(0.1, reach);
+    }
 }
 
-fn moved_points_are_found<V: ressac_core::Vector>(depth: f64) {
-    use ressac_core::neighbours::{CellGrid, ParticleSet};
+fn moved_points_are_found<V: ressac_core::Vector>(depth: f64, reach: usize) {
+    use ressac_core::neighbours::{CandidateRows, CellGrid, ParticleSet};
     let mut rng = rand::rngs::StdRng::seed_from_u64(5);
     let radius = 0.02;
     let size = [0.3, 0.2, depth];
@@ -185,10 +188,11 @@ fn moved_points_are_found<V: ressac_core::Vector>(depth: f64) {
         .map(|_| V::from_fn(|a| rng.gen_range(0.0..size[a])))
         .collect();
     let pad = V::from_fn(|_| 2.0 * radius);
-    let mut grid = CellGrid::new(
+    let mut grid = CellGrid::with_reach(
         V::from_fn(|_| 0.0) - pad,
         V::from_fn(|a| size[a]) + pad,
-        1.05 * radius,
+        1.05 * radius / reach as f64,
+        reach,
     );
     let (mut cells, mut order) = (Vec::new(), Vec::new());
     grid.sort_set(&points, ParticleSet::Fluid, 0, &mut cells, &mut order)
@@ -204,14 +208,27 @@ fn moved_points_are_found<V: ressac_core::Vector>(depth: f64) {
         .collect();
     let r2 = radius * radius;
     let mut pairs = 0usize;
+    let mut rows = CandidateRows::default();
     for (a, p) in moved.iter().enumerate() {
         let mut found = Vec::new();
         grid.for_each_neighbour(*p, &moved, r2, ParticleSet::Fluid, |b, _, _| found.push(b));
+        let mut cached = Vec::new();
+        let set = ParticleSet::Fluid;
+        grid.for_each_neighbour_cached(*p, &moved, r2, set, &mut rows, |b, _, _| cached.push(b));
+        assert_eq!(
+            cached, found,
+            "the cached rows: the same neighbours in the same order"
+        );
         found.sort_unstable();
         let brute: Vec<usize> = (0..moved.len())
             .filter(|&b| (moved[b] - *p).norm_squared() < r2)
             .collect();
-        assert_eq!(found, brute, "{}D point {a} at {p:?}", V::DIM);
+        assert_eq!(
+            found,
+            brute,
+            "{}D point {a} at {p:?}, reach {reach}",
+            V::DIM
+        );
         pairs += brute.len();
     }
     assert!(pairs > 2 * moved.len(), "test needs pairs ({pairs})");

@@ -2,7 +2,7 @@
 //! fluid with the hydrostatic and wall-acceleration term, no-slip by an extrapolated wall
 //! velocity in the viscous term.
 
-use ressac_core::neighbours::ParticleSet;
+use ressac_core::neighbours::{CandidateRows, ParticleSet};
 use ressac_core::wall::{WallModel, WallPrepare};
 use ressac_core::Vector;
 use serde::{Deserialize, Serialize};
@@ -56,38 +56,43 @@ impl<V: Vector> WallModel<V> for GeneralisedWall {
             .zip(viscous.par_iter_mut())
             .enumerate()
             .with_min_len(512)
-            .for_each(|(k, (((v, rho), p), viscous_v))| {
-                let b = nf + k;
-                // Every wall particle, the obstacles' too, moves with the tank.
-                let (own_velocity, own_acceleration) = (tank_velocity, tank_acceleration);
-                let x = position[b];
-                let (mut sum_w, mut sum_p, mut hydro, mut sum_v) = (0.0, 0.0, 0.0, V::ZERO);
-                let effective = g - own_acceleration;
-                grid.for_each_neighbour(x, position, r2_max, ParticleSet::Fluid, |j, d, r2| {
-                    let w = kernel(r2.sqrt());
-                    sum_w += w;
-                    sum_p += fluid_pressure[j] * w;
-                    // (g − a_w)·ρ_f (x_w − x_f) W
-                    hydro += effective.dot(d) * fluid_density[j] * w;
-                    sum_v += fluid_velocity[j] * w;
-                });
-                *v = own_velocity;
-                if sum_w > 0.0 {
-                    // Clamped at zero: a wall never pulls the fluid (free-surface flows; a
-                    // pressure below −B would also leave the inverse Tait law undefined).
-                    *p = ((sum_p + hydro) / sum_w).max(0.0);
-                    *rho = eos.density(*p);
-                    *viscous_v = if free_slip {
-                        own_velocity
+            // The wall particles are sorted by cell: a run of them shares its candidate rows.
+            .for_each_init(
+                CandidateRows::default,
+                |rows, (k, (((v, rho), p), viscous_v))| {
+                    let b = nf + k;
+                    // Every wall particle, the obstacles' too, moves with the tank.
+                    let (own_velocity, own_acceleration) = (tank_velocity, tank_acceleration);
+                    let x = position[b];
+                    let (mut sum_w, mut sum_p, mut hydro, mut sum_v) = (0.0, 0.0, 0.0, V::ZERO);
+                    let effective = g - own_acceleration;
+                    let fluid = ParticleSet::Fluid;
+                    grid.for_each_neighbour_cached(x, position, r2_max, fluid, rows, |j, d, r2| {
+                        let w = kernel(r2.sqrt());
+                        sum_w += w;
+                        sum_p += fluid_pressure[j] * w;
+                        // (g − a_w)·ρ_f (x_w − x_f) W
+                        hydro += effective.dot(d) * fluid_density[j] * w;
+                        sum_v += fluid_velocity[j] * w;
+                    });
+                    *v = own_velocity;
+                    if sum_w > 0.0 {
+                        // Clamped at zero: a wall never pulls the fluid (free-surface flows; a
+                        // pressure below −B would also leave the inverse Tait law undefined).
+                        *p = ((sum_p + hydro) / sum_w).max(0.0);
+                        *rho = eos.density(*p);
+                        *viscous_v = if free_slip {
+                            own_velocity
+                        } else {
+                            own_velocity * 2.0 - sum_v * (1.0 / sum_w)
+                        };
                     } else {
-                        own_velocity * 2.0 - sum_v * (1.0 / sum_w)
-                    };
-                } else {
-                    *p = 0.0;
-                    *rho = rho0;
-                    *viscous_v = own_velocity;
-                }
-            });
+                        *p = 0.0;
+                        *rho = rho0;
+                        *viscous_v = own_velocity;
+                    }
+                },
+            );
     }
 }
 

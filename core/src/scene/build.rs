@@ -236,10 +236,11 @@ impl Scene {
     /// The neighbour grid over [`Scene::grid_box`].
     fn neighbour_grid<V: Vector>(&self, support: f64) -> CellGrid {
         let grid = self.grid_box(support);
-        CellGrid::new(
+        CellGrid::with_reach(
             V::from_slice(&grid.lower),
             V::from_slice(&grid.upper),
             grid.cell_size,
+            grid.reach,
         )
     }
 }

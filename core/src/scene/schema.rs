@@ -128,6 +128,15 @@ pub struct RunControl {
     /// single-phase scene.
     #[serde(default)]
     pub pair_precision: crate::single_precision::PairPrecision,
+    /// Cells of the neighbour grid per kernel support radius, along each axis (1 to 3;
+    /// absent: the faster one for the dimension, 1 in 2D and 2 in 3D, docs/performance.md):
+    /// a particle's candidates are the particles of the `(2 n + 1)^d` cells around its own.
+    /// Finer cells hold fewer candidates outside the support for more, shorter rows of
+    /// cells to visit and `n^d` times the cells to sort into
+    /// ([`crate::neighbours::CellGrid::with_reach`]); the pairs found are the same, the
+    /// results differ only by the order of the additions.
+    #[serde(default)]
+    pub cells_per_support: Option<usize>,
 }
 fn default_wall_guard() -> bool {
     true
@@ -366,6 +375,15 @@ impl RunControl {
                     "run.fixed_time_step",
                     dt,
                     format!("larger than a tenth of run.end_time = {}", self.end_time),
+                ));
+            }
+        }
+        if let Some(n) = self.cells_per_support {
+            if !(1..=crate::neighbours::MAX_REACH).contains(&n) {
+                return Err(SceneError::invalid(
+                    "run.cells_per_support",
+                    n,
+                    format!("must be 1 to {}", crate::neighbours::MAX_REACH),
                 ));
             }
         }

@@ -50,6 +50,8 @@ pub(crate) struct GridBox {
     pub(crate) lower: Vec<f64>,
     pub(crate) upper: Vec<f64>,
     pub(crate) cell_size: f64,
+    /// Cells per support radius (`run.cells_per_support`).
+    pub(crate) reach: usize,
 }
 
 impl Scene {
@@ -57,6 +59,10 @@ impl Scene {
     pub(crate) fn grid_box(&self, support: f64) -> GridBox {
         let d = self.dimension;
         let dx = self.resolution.spacing;
+        let reach_cells = self
+            .run
+            .cells_per_support
+            .unwrap_or(if d == 3 { 2 } else { 1 });
         let margin = (self.wall_layers() as f64 + 2.0) * dx + support;
         let reach = match (&self.tank.motion, self.tank.frame) {
             (Some(motion), MotionFrame::MovingWalls) => motion_reach(&**motion, self.run.end_time),
@@ -77,7 +83,10 @@ impl Scene {
         GridBox {
             lower,
             upper,
-            cell_size: support * 1.05,
+            // A 5 % margin: a neighbour list stays exact while no particle moves more than
+            // 2.5 % of the support within a step (module docs of `neighbours`).
+            cell_size: support * 1.05 / reach_cells as f64,
+            reach: reach_cells,
         }
     }
 

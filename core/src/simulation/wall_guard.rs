@@ -13,7 +13,11 @@
 
 use super::{MotionFrame, Simulation};
 use crate::vector::Vector;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+
+/// Fluid particles per parallel chunk of the guard (a chunk takes about 10 µs).
+const GUARD_CHUNK: usize = 2048;
 
 /// The faces the guard keeps the fluid behind, in the tank frame: the tank box and the
 /// obstacle boxes.
@@ -115,17 +119,32 @@ impl<V: Vector> Simulation<V> {
         let (wall_velocity, _) = self.system.tank_kinematics(self.time);
         let spacing = self.system.parameters.physical.spacing;
         let p = &mut self.system.particles;
-        let mut count = 0u64;
-        let mut deepest: f64 = 0.0;
-        for i in 0..p.fluid_count {
-            let x = p.position[i] - shift;
-            if let Some((x, v, depth)) = corrected(faces, x, p.velocity[i], wall_velocity) {
-                p.position[i] = x + shift;
-                p.velocity[i] = v;
-                count += 1;
-                deepest = deepest.max(depth);
+        let nf = p.fluid_count;
+        // Each particle's correction is its own, and a sum of counts and a largest depth do
+        // not depend on the chunking: the same on any thread count.
+        let guard_chunk = |(x, v): (&mut [V], &mut [V])| {
+            let mut count = 0u64;
+            let mut deepest: f64 = 0.0;
+            for (x, v) in x.iter_mut().zip(v.iter_mut()) {
+                if let Some((xc, vc, depth)) = corrected(faces, *x - shift, *v, wall_velocity) {
+                    *x = xc + shift;
+                    *v = vc;
+                    count += 1;
+                    deepest = deepest.max(depth);
+                }
             }
-        }
+            (count, deepest)
+        };
+        let (position, velocity) = (&mut p.position[..nf], &mut p.velocity[..nf]);
+        let (count, deepest) = if nf < 2 * GUARD_CHUNK {
+            guard_chunk((position, velocity))
+        } else {
+            position
+                .par_chunks_mut(GUARD_CHUNK)
+                .zip(velocity.par_chunks_mut(GUARD_CHUNK))
+                .map(guard_chunk)
+                .reduce(|| (0, 0.0), |a, b| (a.0 + b.0, a.1.max(b.1)))
+        };
         if count == 0 {
             return;
         }

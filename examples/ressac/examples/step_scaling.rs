@@ -32,8 +32,9 @@
 //! table compares `f64` passes (the Rust-code pass is the `f64` `FusedPass`).
 //!
 //! `cargo run --release -p ressac-examples --example step_scaling -- [ROUNDS] [n,n,...]
-//! [--3d | --only-3d] [--f64]` (defaults: 20 rounds, n = 50,100,200 particles across the
-//! column, 2n² fluid particles; 2D only).
+//! [--3d | --only-3d] [--f64] [--leave-out]` (defaults: 20 rounds, n = 50,100,200 particles
+//! across the column, 2n² fluid particles; 2D only; `--leave-out`: the leave-out tables
+//! alone).
 
 use ressac_core::force::{FusedPass, PassOutput};
 use ressac_core::parallel::with_busy_workers;
@@ -153,6 +154,14 @@ fn leave_out(pool: &rayon::ThreadPool, rounds: usize) {
             bench_case::dam_break_with(100, &["viscosity={ type = \"None\" }"]).1,
         ),
         (
+            "dam break, neighbour cells of one support (run.cells_per_support = 1)",
+            bench_case::dam_break_with(100, &["run.cells_per_support=1"]).1,
+        ),
+        (
+            "dam break, neighbour cells of half a support (run.cells_per_support = 2)",
+            bench_case::dam_break_with(100, &["run.cells_per_support=2"]).1,
+        ),
+        (
             "dam break, gather pass (each pair from both sides)",
             bench_case::dam_break_with(
                 100,
@@ -213,6 +222,14 @@ fn leave_out_3d(pool: &rayon::ThreadPool, rounds: usize) {
         (
             "SPHERIC 2 (3D), no viscosity",
             bench_case::spheric2_with(dx, &["viscosity={ type = \"None\" }"]).1,
+        ),
+        (
+            "SPHERIC 2 (3D), neighbour cells of one support (run.cells_per_support = 1)",
+            bench_case::spheric2_with(dx, &["run.cells_per_support=1"]).1,
+        ),
+        (
+            "SPHERIC 2 (3D), neighbour cells of half a support (run.cells_per_support = 2)",
+            bench_case::spheric2_with(dx, &["run.cells_per_support=2"]).1,
         ),
         (
             "SPHERIC 2 (3D), gather pass (each pair from both sides)",
@@ -525,13 +542,15 @@ fn main() {
     let (flags, positional): (Vec<&String>, Vec<&String>) =
         args.iter().partition(|a| a.starts_with("--"));
     let (mut two_d, mut three_d) = (true, false);
+    let mut only_leave_out = false;
     let mut precision: Vec<&str> = Vec::new();
     for flag in flags {
         match flag.as_str() {
             "--3d" => three_d = true,
             "--only-3d" => (two_d, three_d) = (false, true),
             "--f64" => precision.push("run.pair_precision=\"F64\""),
-            other => panic!("unknown option {other} (--3d, --only-3d, --f64)"),
+            "--leave-out" => only_leave_out = true,
+            other => panic!("unknown option {other} (--3d, --only-3d, --f64, --leave-out)"),
         }
     }
     if !precision.is_empty() {
@@ -554,6 +573,15 @@ fn main() {
                 .expect("thread pool")
         })
         .collect();
+    if only_leave_out {
+        if two_d {
+            leave_out(&pools[1], rounds);
+        }
+        if three_d {
+            leave_out_3d(&pools[1], rounds);
+        }
+        return;
+    }
     if two_d {
         let sims: Vec<Vec<Simulation<DVec2>>> = sizes
             .iter()

@@ -143,6 +143,18 @@ fn cases() -> Vec<(&'static str, String, Vec<String>, Vec<&'static str>)> {
             vec!["run.threads", "0"],
         ),
         (
+            "neighbour cells finer than the grid allows",
+            base.clone(),
+            set("run.cells_per_support=4"),
+            vec!["run.cells_per_support", "4", "1 to 3"],
+        ),
+        (
+            "no neighbour cells per support",
+            base.clone(),
+            set("run.cells_per_support=0"),
+            vec!["run.cells_per_support", "0"],
+        ),
+        (
             "3D gravity in 2D",
             base.clone(),
             set("physics.gravity=[0.0, 0.0, -9.81]"),

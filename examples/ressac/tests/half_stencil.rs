@@ -3,7 +3,8 @@
 //! the same dv/dt, dρ/dt, neighbour counts and time-step quantities on a moving 2D dam break
 //! and a 3D dam break against a box (and in the two-phase pass on the obstacle case with
 //! air), the blocks of one colour writing disjoint particles,
-//! every pair met exactly once, and bitwise the same results on 1 and 2 threads.
+//! every pair met exactly once on neighbour grids of 1 to 3 cells per support (the same sums
+//! to rounding on two of them), and bitwise the same results on 1 and 2 threads.
 
 use ressac_core::force::{ForceModel, PassOutput, PassStats};
 use ressac_core::neighbours::{brute_force_pairs, CellGrid};
@@ -25,11 +26,17 @@ fn scene(text: &str, overrides: &[String]) -> Scene {
 /// The 2D dam break at a/20, advanced to t = 0.15 s (the surge is running, the
 /// neighbourhoods are disordered).
 fn dam_break_2d(traversal: &str) -> (Scene, Simulation<DVec2>) {
+    dam_break_2d_with(traversal, 1)
+}
+
+/// [`dam_break_2d`] on a neighbour grid of `cells` cells per support.
+fn dam_break_2d_with(traversal: &str, cells: usize) -> (Scene, Simulation<DVec2>) {
     let s = scene(
         scene_text("dam_break.toml"),
         &[
             "resolution.spacing=0.0073".into(),
             format!("run.pair_traversal=\"{traversal}\""),
+            format!("run.cells_per_support={cells}"),
         ],
     );
     let mut sim = s.build_2d().expect("the dam break builds");
@@ -41,6 +48,11 @@ fn dam_break_2d(traversal: &str) -> (Scene, Simulation<DVec2>) {
 
 /// The SPHERIC 2 dam break against a box at dx = 0.08 m, advanced to t = 0.1 s.
 fn dam_break_3d(traversal: &str) -> (Scene, Simulation<DVec3>) {
+    dam_break_3d_with(traversal, 2)
+}
+
+/// [`dam_break_3d`] on a neighbour grid of `cells` cells per support.
+fn dam_break_3d_with(traversal: &str, cells: usize) -> (Scene, Simulation<DVec3>) {
     let text = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../scenes/spheric2_dam_break_3d.toml"
@@ -51,6 +63,7 @@ fn dam_break_3d(traversal: &str) -> (Scene, Simulation<DVec3>) {
         &[
             "resolution.spacing=0.08".into(),
             format!("run.pair_traversal=\"{traversal}\""),
+            format!("run.cells_per_support={cells}"),
         ],
     );
     let mut sim = s.build_3d().expect("the 3D scene builds");
@@ -232,14 +245,95 @@ fn check_sweep<V: Vector>(grid: &CellGrid, positions: &[V], nf: usize, radius: f
 
 #[test]
 fn half_stencil_blocks_meet_every_pair_once_and_write_disjoint_particles() {
-    let (_, sim) = dam_break_2d("HalfStencil");
-    let nf = sim.system.particles.fluid_count;
-    let radius = sim.system.force.support_radius();
-    check_sweep(&sim.system.grid, &sim.system.particles.position, nf, radius);
-    let (_, sim) = dam_break_3d("HalfStencil");
-    let nf = sim.system.particles.fluid_count;
-    let radius = sim.system.force.support_radius();
-    check_sweep(&sim.system.grid, &sim.system.particles.position, nf, radius);
+    // Every grid reach: the blocks, their colours and the rows ahead depend on it.
+    for cells in 1..=3 {
+        let (_, sim) = dam_break_2d_with("HalfStencil", cells);
+        assert_eq!(sim.system.grid.reach(), cells);
+        let nf = sim.system.particles.fluid_count;
+        let radius = sim.system.force.support_radius();
+        check_sweep(&sim.system.grid, &sim.system.particles.position, nf, radius);
+        let (_, sim) = dam_break_3d_with("HalfStencil", cells);
+        assert_eq!(sim.system.grid.reach(), cells);
+        let nf = sim.system.particles.fluid_count;
+        let radius = sim.system.force.support_radius();
+        check_sweep(&sim.system.grid, &sim.system.particles.position, nf, radius);
+    }
+}
+
+#[test]
+fn the_grid_reach_changes_the_sums_only_by_rounding() {
+    // One state of the running 2D dam break evaluated on a grid of two cells per support,
+    // then sorted into a grid of one cell per support and evaluated again (walls and fluid
+    // pairs): the same pairs, so each fluid particle's dv/dt and dρ/dt agree to rounding and
+    // its neighbour count exactly.
+    use ressac_core::integrator::OdeSystem;
+    let (_, mut sim) = dam_break_2d_with("HalfStencil", 2);
+    let reach_one = dam_break_scene_grid(1);
+    assert_eq!((sim.system.grid.reach(), reach_one.reach()), (2, 1));
+    let by_id = |sim: &mut Simulation<DVec2>| {
+        let t = sim.time;
+        sim.system.evaluate(t).expect("the pass evaluates");
+        let p = &sim.system.particles;
+        let mut rows: Vec<(u32, DVec2, f64, u32)> = (0..p.fluid_count)
+            .map(|i| {
+                (
+                    p.id[i],
+                    p.acceleration[i],
+                    p.density_rate[i],
+                    p.neighbours[i],
+                )
+            })
+            .collect();
+        rows.sort_unstable_by_key(|r| r.0);
+        rows
+    };
+    let two = by_id(&mut sim);
+    sim.system.grid = reach_one;
+    sim.system
+        .sort(true, &mut Vec::new(), &mut Vec::new(), &mut |_, _| {})
+        .expect("the particles lie in the grid");
+    let one = by_id(&mut sim);
+    let scale_a = one.iter().map(|r| r.1.length()).fold(0.0, f64::max);
+    let scale_d = one.iter().map(|r| r.2.abs()).fold(0.0, f64::max);
+    assert!(
+        scale_a > 1.0 && scale_d > 1.0,
+        "a moving state ({scale_a}, {scale_d})"
+    );
+    let mut moved = 0;
+    for (a, b) in one.iter().zip(&two) {
+        assert_eq!(
+            (a.0, a.3),
+            (b.0, b.3),
+            "particle {} and its neighbour count",
+            a.0
+        );
+        assert!(
+            (a.1 - b.1).length() <= 1e-11 * scale_a,
+            "dv/dt of particle {}",
+            a.0
+        );
+        assert!(
+            (a.2 - b.2).abs() <= 1e-11 * scale_d,
+            "dρ/dt of particle {}",
+            a.0
+        );
+        moved += usize::from(a.1 != b.1 || a.2 != b.2);
+    }
+    // Another order of the additions: some sums must differ in their last bits, or this
+    // test compared a grid with itself.
+    assert!(moved > 0, "the two grids gave bitwise the same sums");
+}
+
+/// The neighbour grid of the 2D dam break's scene with `cells` cells per support.
+fn dam_break_scene_grid(cells: usize) -> CellGrid {
+    let s = scene(
+        scene_text("dam_break.toml"),
+        &[
+            "resolution.spacing=0.0073".into(),
+            format!("run.cells_per_support={cells}"),
+        ],
+    );
+    s.build_2d().expect("the dam break builds").system.grid
 }
 
 /// The largest |dv/dt| and |dρ/dt| of `e`'s fluid particles.
