@@ -106,6 +106,50 @@ fn corrected<V: Vector>(faces: &WallFaces, x: V, v: V, wall_velocity: V) -> Opti
     (deepest > 0.0).then_some((position, velocity, deepest))
 }
 
+/// The faces as fixed arrays, for the test that passes nearly every particle: inside the
+/// tank's box and outside the box around all obstacles, a particle needs no correction
+/// ([`corrected`] would return `None`); the rest (and any non-finite position) go through
+/// [`corrected`].
+struct ClearRegion {
+    lower: [f64; 3],
+    upper: [f64; 3],
+    obstacles_lower: [f64; 3],
+    obstacles_upper: [f64; 3],
+}
+
+impl ClearRegion {
+    fn of<V: Vector>(faces: &WallFaces) -> Self {
+        let mut region = Self {
+            lower: [0.0; 3],
+            upper: [0.0; 3],
+            // No obstacles: an empty box, which holds no point.
+            obstacles_lower: [f64::INFINITY; 3],
+            obstacles_upper: [f64::NEG_INFINITY; 3],
+        };
+        for a in 0..V::DIM {
+            region.lower[a] = faces.lower[a];
+            region.upper[a] = faces.upper[a];
+            for (lo, hi) in &faces.obstacles {
+                region.obstacles_lower[a] = region.obstacles_lower[a].min(lo[a]);
+                region.obstacles_upper[a] = region.obstacles_upper[a].max(hi[a]);
+            }
+        }
+        region
+    }
+
+    /// Whether `x` surely needs no correction.
+    #[inline(always)]
+    fn holds<V: Vector>(&self, x: V) -> bool {
+        let (mut in_tank, mut in_obstacles) = (true, true);
+        for a in 0..V::DIM {
+            let c = x.component(a);
+            in_tank &= c >= self.lower[a] && c <= self.upper[a];
+            in_obstacles &= c > self.obstacles_lower[a] && c < self.obstacles_upper[a];
+        }
+        in_tank && !in_obstacles
+    }
+}
+
 impl<V: Vector> Simulation<V> {
     /// Applies the guard to every fluid particle (see the module docs).
     pub(super) fn guard_walls(&mut self) {
@@ -120,13 +164,18 @@ impl<V: Vector> Simulation<V> {
         let spacing = self.system.parameters.physical.spacing;
         let p = &mut self.system.particles;
         let nf = p.fluid_count;
+        let clear = ClearRegion::of::<V>(faces);
         // Each particle's correction is its own, and a sum of counts and a largest depth do
         // not depend on the chunking: the same on any thread count.
         let guard_chunk = |(x, v): (&mut [V], &mut [V])| {
             let mut count = 0u64;
             let mut deepest: f64 = 0.0;
             for (x, v) in x.iter_mut().zip(v.iter_mut()) {
-                if let Some((xc, vc, depth)) = corrected(faces, *x - shift, *v, wall_velocity) {
+                let in_frame = *x - shift;
+                if clear.holds(in_frame) {
+                    continue;
+                }
+                if let Some((xc, vc, depth)) = corrected(faces, in_frame, *v, wall_velocity) {
                     *x = xc + shift;
                     *v = vc;
                     count += 1;
@@ -172,6 +221,35 @@ mod tests {
             upper: vec![1.0, f64::INFINITY],
             obstacles: vec![(vec![0.4, 0.0], vec![0.5, 0.2])],
         }
+    }
+
+    #[test]
+    fn the_clear_region_passes_only_particles_that_need_no_correction() {
+        // A lattice over and around the tank, its faces and the obstacle's included: every
+        // point the quick test passes is one the full test leaves alone, and most points
+        // inside the tank are passed.
+        let faces = faces();
+        let clear = ClearRegion::of::<DVec2>(&faces);
+        let (mut passed, mut inside) = (0, 0);
+        for i in -20..=220 {
+            for j in -20..=220 {
+                let x = DVec2::new(i as f64 * 0.005, j as f64 * 0.005);
+                let needs = corrected(&faces, x, DVec2::X, DVec2::ZERO).is_some();
+                if clear.holds(x) {
+                    assert!(!needs, "{x} passed but needs a correction");
+                    passed += 1;
+                }
+                inside += usize::from(!needs);
+            }
+        }
+        assert!(passed > inside * 9 / 10, "{passed} of {inside} passed");
+        assert!(!clear.holds(DVec2::new(f64::NAN, 0.5)));
+        // No obstacles: the tank's box alone.
+        let open = ClearRegion::of::<DVec2>(&WallFaces {
+            obstacles: Vec::new(),
+            ..faces
+        });
+        assert!(open.holds(DVec2::new(0.45, 0.1)) && !open.holds(DVec2::new(1.01, 0.1)));
     }
 
     #[test]
