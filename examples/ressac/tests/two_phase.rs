@@ -97,6 +97,8 @@ struct RestState {
     /// pressure level).
     water_pressure_error: f64,
     air_pressure_error: f64,
+    /// The air's mean pressure level p_roof, Pa: a closed tank's drift (docs/two-phase.md).
+    roof_level: f64,
 }
 
 fn rest_state(scene: &Scene, sim: &Simulation<DVec2>, depth: f64) -> RestState {
@@ -139,6 +141,7 @@ fn rest_state(scene: &Scene, sim: &Simulation<DVec2>, depth: f64) -> RestState {
         interface: (f64::INFINITY, f64::NEG_INFINITY),
         water_pressure_error: 0.0,
         air_pressure_error: 0.0,
+        roof_level: roof,
     };
     let columns = (width / dx).round() as usize;
     let mut tops = vec![f64::NEG_INFINITY; columns];
