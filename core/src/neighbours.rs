@@ -18,6 +18,7 @@ use crate::particles::SORT_CHUNK;
 use crate::vector::Vector;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use rayon::prelude::*;
+use std::convert::Infallible;
 use std::ops::Range;
 
 /// Cell index of a particle outside the grid.
@@ -271,14 +272,14 @@ impl CellGrid {
         order.resize(positions.len(), 0);
         // Stable scatter: particles keep their relative order inside a cell, so the result
         // does not depend on threads or history beyond the previous order.
-        let _ = for_each_run(cell_of_particle, |first, cell, len| {
+        let Ok(()) = for_each_run::<Infallible>(cell_of_particle, |first, cell, len| {
             let slot = &mut next_slot[cell as usize];
             let to = *slot as usize;
             for (k, entry) in order[to..to + len].iter_mut().enumerate() {
                 *entry = (first + k) as u32;
             }
             *slot += len as u32;
-            Ok::<(), usize>(())
+            Ok(())
         });
         Ok(())
     }
@@ -362,13 +363,7 @@ impl CellGrid {
         mut visit: impl FnMut(usize, V, f64),
     ) {
         self.for_each_candidate_range_cached(p, set, cache, |range| {
-            for j in range {
-                let d = p - positions[j];
-                let r2 = d.norm_squared();
-                if r2 < radius_squared {
-                    visit(j, d, r2);
-                }
-            }
+            visit_within(p, positions, range, radius_squared, &mut visit)
         });
     }
 
@@ -383,13 +378,7 @@ impl CellGrid {
         mut visit: impl FnMut(usize, V, f64),
     ) {
         self.for_each_candidate_range(p, set, |range| {
-            for j in range {
-                let d = p - positions[j];
-                let r2 = d.norm_squared();
-                if r2 < radius_squared {
-                    visit(j, d, r2);
-                }
-            }
+            visit_within(p, positions, range, radius_squared, &mut visit)
         });
     }
 }
@@ -681,6 +670,25 @@ pub fn cell_list_pairs<V: Vector>(points: &[V], radius: f64) -> Vec<(usize, usiz
     }
     pairs.sort_unstable();
     pairs
+}
+
+/// Calls `visit(j, p − x_j, r²)` for the particles j of `range` closer to `p` than the
+/// radius.
+#[inline(always)]
+fn visit_within<V: Vector>(
+    p: V,
+    positions: &[V],
+    range: Range<usize>,
+    radius_squared: f64,
+    visit: &mut impl FnMut(usize, V, f64),
+) {
+    for j in range {
+        let d = p - positions[j];
+        let r2 = d.norm_squared();
+        if r2 < radius_squared {
+            visit(j, d, r2);
+        }
+    }
 }
 
 /// Calls `visit(first, cell, len)` for each run of equal entries of `cells` (the run

@@ -182,7 +182,12 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
 
     /// dv_i/dt, dρ_i/dt and the statistics of fluid particle i.
     #[inline(always)]
-    fn fluid_particle<V: Vector>(&self, i: usize, input: &PassInput<V>) -> (V, f64, PassStats)
+    fn fluid_particle<V: Vector>(
+        &self,
+        i: usize,
+        input: &PassInput<V>,
+        wall_rows: &mut CandidateRows,
+    ) -> (V, f64, PassStats)
     where
         Vis: ViscosityTerm<V>,
         Diff: DiffusionTerm<V>,
@@ -212,13 +217,7 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
                 }
             },
         );
-        self.add_walls(
-            i,
-            &particle,
-            input,
-            &mut sums,
-            &mut CandidateRows::default(),
-        );
+        self.add_walls(i, &particle, input, &mut sums, wall_rows);
         sums.finish(i, &particle, V::ZERO, 0.0, input)
     }
 
@@ -608,12 +607,12 @@ where
             .enumerate()
             .with_min_len(MIN_CHUNK)
             .with_max_len(MAX_CHUNK)
-            .fold(PassStats::empty, |stats, (i, ((acc, rate), count))| {
-                let (a, d, s) = self.fluid_particle(i, input);
+            .map_init(CandidateRows::default, |rows, (i, ((acc, rate), count))| {
+                let (a, d, s) = self.fluid_particle(i, input, rows);
                 *acc = a;
                 *rate = d;
                 *count = s.min_neighbours.1;
-                stats.merge(s)
+                s
             })
             .reduce(PassStats::empty, PassStats::merge);
         stats.interactions += self.water.boundary_entries(input, output);

@@ -206,6 +206,7 @@ fn air_over_water_stays_at_rest() {
     assert_eq!(scene.size_estimate().air_particles, air_count as f64);
     let masses = phase_masses(&sim);
     let reference_speed = (G * depth).sqrt();
+    let mut settled_level = None;
     let mut t = 0.0;
     while t < 2.0 - 1e-9 {
         t += 0.05;
@@ -231,6 +232,16 @@ fn air_over_water_stays_at_rest() {
                 && state.max_air_speed < 0.01 * reference_speed,
             "spurious speeds below 1 % of √(g d) in both phases: {context}"
         );
+        // The closed tank's pressure level, once settled, drifts by under 1 % of ρ_w g d
+        // (measured: 2.5 Pa of 981 from 0.5 to 2 s).
+        if t > 0.5 - 1e-9 {
+            let settled = *settled_level.get_or_insert(state.roof_level);
+            assert!(
+                (state.roof_level - settled).abs() < 0.01 * 1000.0 * G * depth,
+                "the air's pressure level {} Pa drifted from {settled} Pa at 0.5 s: {context}",
+                state.roof_level
+            );
+        }
     }
     let (water, air) = phase_masses(&sim);
     assert!(
