@@ -291,13 +291,23 @@ impl CellGrid {
         &self,
         p: V,
         set: ParticleSet,
+        visit: impl FnMut(Range<usize>),
+    ) {
+        self.for_each_range_around(self.coords(p), set, visit);
+    }
+
+    /// [`CellGrid::for_each_candidate_range`] around the cell of coordinates `c`.
+    #[inline(always)]
+    fn for_each_range_around(
+        &self,
+        c: [i64; 3],
+        set: ParticleSet,
         mut visit: impl FnMut(Range<usize>),
     ) {
         let start = match set {
             ParticleSet::Fluid => &self.fluid_start,
             ParticleSet::Boundary => &self.boundary_start,
         };
-        let c = self.coords(p);
         let nx = self.dims[0] as i64;
         let ny = self.dims[1] as i64;
         let nz = self.dims[2] as i64;
@@ -338,7 +348,7 @@ impl CellGrid {
         let key = (self.coords(p), set);
         if cache.key != Some(key) {
             let mut count = 0;
-            self.for_each_candidate_range(p, set, |range| {
+            self.for_each_range_around(key.0, set, |range| {
                 cache.rows[count] = (range.start as u32, range.end as u32);
                 count += 1;
             });

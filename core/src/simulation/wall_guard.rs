@@ -184,16 +184,12 @@ impl<V: Vector> Simulation<V> {
             }
             (count, deepest)
         };
-        let (position, velocity) = (&mut p.position[..nf], &mut p.velocity[..nf]);
-        let (count, deepest) = if nf < 2 * GUARD_CHUNK {
-            guard_chunk((position, velocity))
-        } else {
-            position
-                .par_chunks_mut(GUARD_CHUNK)
-                .zip(velocity.par_chunks_mut(GUARD_CHUNK))
-                .map(guard_chunk)
-                .reduce(|| (0, 0.0), |a, b| (a.0 + b.0, a.1.max(b.1)))
-        };
+        // Fewer particles than a chunk make one chunk, which rayon runs on this thread.
+        let (count, deepest) = p.position[..nf]
+            .par_chunks_mut(GUARD_CHUNK)
+            .zip(p.velocity[..nf].par_chunks_mut(GUARD_CHUNK))
+            .map(guard_chunk)
+            .reduce(|| (0, 0.0), |a, b| (a.0 + b.0, a.1.max(b.1)));
         if count == 0 {
             return;
         }
