@@ -56,6 +56,10 @@ pub const MAX_CHUNK: usize = 2048;
 /// to share a phase of a 1.7k-particle run evenly.
 pub const SWEEP_MAX_BLOCKS: usize = 16;
 
+/// Fluid particles per task of the half-stencil pass's finishing loop (wall pairs, body
+/// force, statistics): about 40 tasks at 20k particles.
+const FINISH_CHUNK: usize = 512;
+
 /// Candidates compacted before they are evaluated in the half-stencil sweep.
 pub(crate) const PAIR_BATCH: usize = 64;
 
@@ -135,19 +139,25 @@ pub(crate) fn half_stencil_pass<V: Vector>(
             .reduce(|| 0.0, f64::max);
         pair_signal = pair_signal.max(phase_signal);
     }
+    // Plain loops over chunks: the per-particle adaptors of a zipped parallel iterator
+    // cost about as much as the finishing of a particle far from the walls.
     let mut stats = acceleration
-        .par_iter_mut()
-        .zip(density_rate.par_iter_mut())
-        .zip(neighbours.par_iter_mut())
+        .par_chunks_mut(FINISH_CHUNK)
+        .zip(density_rate.par_chunks_mut(FINISH_CHUNK))
+        .zip(neighbours.par_chunks_mut(FINISH_CHUNK))
         .enumerate()
-        .with_min_len(MIN_CHUNK)
-        .with_max_len(MAX_CHUNK)
-        .map_init(CandidateRows::default, |rows, (i, ((acc, rate), count))| {
-            let (a, d, s) = finish(i, (*acc, *rate, *count), rows);
-            *acc = a;
-            *rate = d;
-            *count = s.min_neighbours.1;
-            s
+        .map(|(chunk, ((acc, rate), count))| {
+            let mut rows = CandidateRows::default();
+            let mut stats = PassStats::empty();
+            let first = chunk * FINISH_CHUNK;
+            for (k, ((acc, rate), count)) in acc.iter_mut().zip(rate).zip(count).enumerate() {
+                let (a, d, s) = finish(first + k, (*acc, *rate, *count), &mut rows);
+                *acc = a;
+                *rate = d;
+                *count = s.min_neighbours.1;
+                stats = stats.merge(s);
+            }
+            stats
         })
         .reduce(PassStats::empty, PassStats::merge);
     stats.max_signal_speed = stats.max_signal_speed.max(pair_signal);
@@ -712,11 +722,14 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
             let mut lanes = LaneSums::zero();
             let mut batch = [0u32; PAIR_BATCH + LANES];
             let mut count = 0usize;
-            input.grid.for_each_candidate_range_cached(
-                x_i,
+            let mut near_walls = false;
+            input.grid.for_each_candidate_range_of_sorted(
+                ParticleSet::Fluid,
+                i,
                 ParticleSet::Boundary,
                 wall_rows,
                 |range| {
+                    near_walls = true;
                     scan_candidates(
                         input.position,
                         range,
@@ -732,9 +745,13 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
                     );
                 },
             );
-            let last = &batch[..count];
-            self.evaluate_wall_batch(input, &particle, x_i, last, &mut sums, &mut lanes);
-            sums.absorb(&lanes);
+            // Most fluid particles have no wall particle in the cells around: their lane
+            // sums are still zero.
+            if near_walls {
+                let last = &batch[..count];
+                self.evaluate_wall_batch(input, &particle, x_i, last, &mut sums, &mut lanes);
+                sums.absorb(&lanes);
+            }
         }
         let acceleration = sums.acceleration + input.body_acceleration;
         let stats = PassStats {

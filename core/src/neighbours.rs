@@ -64,10 +64,22 @@ const MAX_ROWS: usize = (2 * MAX_REACH + 1) * (2 * MAX_REACH + 1);
 /// of one sort of one grid: start a new one (`CandidateRows::default()`) for each pass.
 #[derive(Clone, Debug)]
 pub struct CandidateRows {
-    /// The cell's coordinates and set, or `None` before the first query.
-    key: Option<([i64; 3], ParticleSet)>,
+    /// The cell and the set of the rows, or `None` before the first query.
+    key: Option<(RowsKey, ParticleSet)>,
     count: usize,
     rows: [(u32, u32); MAX_ROWS],
+    /// The cell the last particle of a sorted query was sorted into
+    /// ([`CellGrid::for_each_candidate_range_of_sorted`]).
+    sorted_cell: usize,
+}
+
+/// The cell whose rows a [`CandidateRows`] holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum RowsKey {
+    /// The cell of a point, by its coordinates.
+    Point([i64; 3]),
+    /// The cell a particle of this set was sorted into, by its index.
+    Sorted(ParticleSet, usize),
 }
 
 impl Default for CandidateRows {
@@ -76,7 +88,35 @@ impl Default for CandidateRows {
             key: None,
             count: 0,
             rows: [(0, 0); MAX_ROWS],
+            sorted_cell: 0,
         }
+    }
+}
+
+impl CandidateRows {
+    /// Calls `visit` on each cached row.
+    #[inline(always)]
+    fn visit(&self, mut visit: impl FnMut(Range<usize>)) {
+        for &(first, last) in &self.rows[..self.count] {
+            visit(first as usize..last as usize);
+        }
+    }
+
+    /// The cell that particle `k` was sorted into, given the cell starts of its set: found
+    /// from the last one by walking forward (queries come in index order), or by bisection.
+    #[inline(always)]
+    fn cell_of_sorted(&mut self, starts: &[u32], k: usize) -> usize {
+        let k = k as u32;
+        let mut cell = self.sorted_cell;
+        if cell + 1 >= starts.len() || k < starts[cell] {
+            // The first query, or one behind the last: bisect (the starts never decrease).
+            cell = starts.partition_point(|&s| s <= k).saturating_sub(1);
+        }
+        while starts[cell + 1] <= k {
+            cell += 1;
+        }
+        self.sorted_cell = cell;
+        cell
     }
 }
 
@@ -343,21 +383,67 @@ impl CellGrid {
         p: V,
         set: ParticleSet,
         cache: &mut CandidateRows,
-        mut visit: impl FnMut(Range<usize>),
+        visit: impl FnMut(Range<usize>),
     ) {
-        let key = (self.coords(p), set);
+        let coords = self.coords(p);
+        self.visit_cached_rows((RowsKey::Point(coords), set), coords, cache, visit);
+    }
+
+    /// [`CellGrid::for_each_candidate_range_cached`] around the cell that particle `k` of
+    /// `of` (its index among all particles) was sorted into, rather than the cell of its
+    /// present position: no coordinates to compute, and a run of particles of one cell
+    /// shares its rows. While no particle has moved more than the cells' margin since the
+    /// sort (the assumption of the whole step, module docs), both give the same neighbours
+    /// in the same order: a row of cells holds its particles in index order, rows come in
+    /// index order, and a neighbour lies in the rows around either cell.
+    #[inline(always)]
+    pub fn for_each_candidate_range_of_sorted(
+        &self,
+        of: ParticleSet,
+        k: usize,
+        set: ParticleSet,
+        cache: &mut CandidateRows,
+        visit: impl FnMut(Range<usize>),
+    ) {
+        let starts = match of {
+            ParticleSet::Fluid => &self.fluid_start,
+            ParticleSet::Boundary => &self.boundary_start,
+        };
+        let cell = cache.cell_of_sorted(starts, k);
+        let key = (RowsKey::Sorted(of, cell), set);
+        if cache.key == Some(key) {
+            cache.visit(visit);
+            return;
+        }
+        let [nx, ny, _] = self.dims;
+        let coords = [
+            (cell % nx) as i64,
+            (cell / nx % ny) as i64,
+            (cell / (nx * ny)) as i64,
+        ];
+        self.visit_cached_rows(key, coords, cache, visit);
+    }
+
+    /// Visits the rows of `cache`, filled first with the rows around `coords` when they
+    /// are not those of `key`.
+    #[inline(always)]
+    fn visit_cached_rows(
+        &self,
+        key: (RowsKey, ParticleSet),
+        coords: [i64; 3],
+        cache: &mut CandidateRows,
+        visit: impl FnMut(Range<usize>),
+    ) {
         if cache.key != Some(key) {
             let mut count = 0;
-            self.for_each_range_around(key.0, set, |range| {
+            self.for_each_range_around(coords, key.1, |range| {
                 cache.rows[count] = (range.start as u32, range.end as u32);
                 count += 1;
             });
             cache.count = count;
             cache.key = Some(key);
         }
-        for &(first, last) in &cache.rows[..cache.count] {
-            visit(first as usize..last as usize);
-        }
+        cache.visit(visit);
     }
 
     /// [`CellGrid::for_each_neighbour`] through the rows of `cache`
@@ -373,6 +459,27 @@ impl CellGrid {
         mut visit: impl FnMut(usize, V, f64),
     ) {
         self.for_each_candidate_range_cached(p, set, cache, |range| {
+            visit_within(p, positions, range, radius_squared, &mut visit)
+        });
+    }
+
+    /// [`CellGrid::for_each_neighbour_cached`] of particle `k` of `of` at `p`, through the
+    /// rows around the cell it was sorted into
+    /// ([`CellGrid::for_each_candidate_range_of_sorted`]).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn for_each_neighbour_of_sorted<V: Vector>(
+        &self,
+        of: ParticleSet,
+        k: usize,
+        p: V,
+        positions: &[V],
+        radius_squared: f64,
+        set: ParticleSet,
+        cache: &mut CandidateRows,
+        mut visit: impl FnMut(usize, V, f64),
+    ) {
+        self.for_each_candidate_range_of_sorted(of, k, set, cache, |range| {
             visit_within(p, positions, range, radius_squared, &mut visit)
         });
     }

@@ -209,7 +209,12 @@ fn moved_points_are_found<V: ressac_core::Vector>(depth: f64, reach: usize) {
     let r2 = radius * radius;
     let mut pairs = 0usize;
     let mut rows = CandidateRows::default();
+    let mut sorted_rows = CandidateRows::default();
+    let mut crossed = 0usize;
     for (a, p) in moved.iter().enumerate() {
+        if grid.cell_of(*p) != grid.cell_of(points[order[a] as usize]) {
+            crossed += 1;
+        }
         let mut found = Vec::new();
         grid.for_each_neighbour(*p, &moved, r2, ParticleSet::Fluid, |b, _, _| found.push(b));
         let mut cached = Vec::new();
@@ -218,6 +223,22 @@ fn moved_points_are_found<V: ressac_core::Vector>(depth: f64, reach: usize) {
         assert_eq!(
             cached, found,
             "the cached rows: the same neighbours in the same order"
+        );
+        // Around the cell the point was sorted into instead of the cell it lies in now.
+        let mut sorted = Vec::new();
+        grid.for_each_neighbour_of_sorted(
+            set,
+            a,
+            *p,
+            &moved,
+            r2,
+            set,
+            &mut sorted_rows,
+            |b, _, _| sorted.push(b),
+        );
+        assert_eq!(
+            sorted, found,
+            "the rows of the sorted cell: the same neighbours in the same order"
         );
         found.sort_unstable();
         let brute: Vec<usize> = (0..moved.len())
@@ -232,4 +253,20 @@ fn moved_points_are_found<V: ressac_core::Vector>(depth: f64, reach: usize) {
         pairs += brute.len();
     }
     assert!(pairs > 2 * moved.len(), "test needs pairs ({pairs})");
+    assert!(
+        crossed > 20,
+        "test needs points that left their cell ({crossed})"
+    );
+    // Queries out of index order (the cell of a sorted particle found by bisection).
+    let mut backwards = CandidateRows::default();
+    for a in (0..moved.len()).rev().step_by(7) {
+        let (mut sorted, mut found) = (Vec::new(), Vec::new());
+        let set = ParticleSet::Fluid;
+        let p = moved[a];
+        grid.for_each_neighbour(p, &moved, r2, set, |b, _, _| found.push(b));
+        grid.for_each_neighbour_of_sorted(set, a, p, &moved, r2, set, &mut backwards, |b, _, _| {
+            sorted.push(b)
+        });
+        assert_eq!(sorted, found, "point {a} queried backwards");
+    }
 }

@@ -67,14 +67,24 @@ impl<V: Vector> WallModel<V> for GeneralisedWall {
                     let (mut sum_w, mut sum_p, mut hydro, mut sum_v) = (0.0, 0.0, 0.0, V::ZERO);
                     let effective = g - own_acceleration;
                     let fluid = ParticleSet::Fluid;
-                    grid.for_each_neighbour_cached(x, position, r2_max, fluid, rows, |j, d, r2| {
-                        let w = kernel(r2.sqrt());
-                        sum_w += w;
-                        sum_p += fluid_pressure[j] * w;
-                        // (g − a_w)·ρ_f (x_w − x_f) W
-                        hydro += effective.dot(d) * fluid_density[j] * w;
-                        sum_v += fluid_velocity[j] * w;
-                    });
+                    let wall = ParticleSet::Boundary;
+                    grid.for_each_neighbour_of_sorted(
+                        wall,
+                        b,
+                        x,
+                        position,
+                        r2_max,
+                        fluid,
+                        rows,
+                        |j, d, r2| {
+                            let w = kernel(r2.sqrt());
+                            sum_w += w;
+                            sum_p += fluid_pressure[j] * w;
+                            // (g − a_w)·ρ_f (x_w − x_f) W
+                            hydro += effective.dot(d) * fluid_density[j] * w;
+                            sum_v += fluid_velocity[j] * w;
+                        },
+                    );
                     *v = own_velocity;
                     if sum_w > 0.0 {
                         // Clamped at zero: a wall never pulls the fluid (free-surface flows; a
