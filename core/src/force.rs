@@ -692,7 +692,6 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         Diff: DiffusionTerm<V>,
     {
         let x_i = input.position[i];
-        let particle = self.context(i, input);
         let r2_max = self.kernel.radius_squared;
         let mut sums = match fluid_sums {
             Some((acceleration, density_rate, neighbours)) => Sums {
@@ -702,6 +701,7 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
                 neighbours,
             },
             None => {
+                let particle = self.context(i, input);
                 let mut sums = Sums {
                     acceleration: V::ZERO,
                     density_rate: 0.0,
@@ -718,45 +718,41 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
                 sums
             }
         };
-        if input.boundary_in_sums {
+        let rows = if input.boundary_in_sums {
+            let (fluid, wall) = (ParticleSet::Fluid, ParticleSet::Boundary);
+            input
+                .grid
+                .candidate_rows_of_sorted(fluid, i, wall, wall_rows)
+        } else {
+            &[]
+        };
+        // Most fluid particles have no wall particle in the cells around.
+        if !rows.is_empty() {
+            let particle = self.context(i, input);
             let mut lanes = LaneSums::zero();
             let mut batch = [0u32; PAIR_BATCH + LANES];
             let mut count = 0usize;
-            let mut near_walls = false;
-            input.grid.for_each_candidate_range_of_sorted(
-                ParticleSet::Fluid,
-                i,
-                ParticleSet::Boundary,
-                wall_rows,
-                |range| {
-                    near_walls = true;
-                    scan_candidates(
-                        input.position,
-                        range,
-                        x_i,
-                        r2_max,
-                        &mut batch,
-                        &mut count,
-                        |full| {
-                            self.evaluate_wall_batch(
-                                input, &particle, x_i, full, &mut sums, &mut lanes,
-                            )
-                        },
-                    );
-                },
-            );
-            // Most fluid particles have no wall particle in the cells around: their lane
-            // sums are still zero.
-            if near_walls {
-                let last = &batch[..count];
-                self.evaluate_wall_batch(input, &particle, x_i, last, &mut sums, &mut lanes);
-                sums.absorb(&lanes);
+            for &(first, last) in rows {
+                scan_candidates(
+                    input.position,
+                    first as usize..last as usize,
+                    x_i,
+                    r2_max,
+                    &mut batch,
+                    &mut count,
+                    |full| {
+                        self.evaluate_wall_batch(input, &particle, x_i, full, &mut sums, &mut lanes)
+                    },
+                );
             }
+            let last = &batch[..count];
+            self.evaluate_wall_batch(input, &particle, x_i, last, &mut sums, &mut lanes);
+            sums.absorb(&lanes);
         }
         let acceleration = sums.acceleration + input.body_acceleration;
         let stats = PassStats {
             max_acceleration: acceleration.norm(),
-            max_signal_speed: particle.sound_speed + sums.max_mu,
+            max_signal_speed: input.sound_speed[i] + sums.max_mu,
             interactions: sums.neighbours as u64,
             min_neighbours: (i, sums.neighbours),
         };

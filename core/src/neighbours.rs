@@ -403,25 +403,40 @@ impl CellGrid {
         k: usize,
         set: ParticleSet,
         cache: &mut CandidateRows,
-        visit: impl FnMut(Range<usize>),
+        mut visit: impl FnMut(Range<usize>),
     ) {
+        for &(first, last) in self.candidate_rows_of_sorted(of, k, set, cache) {
+            visit(first as usize..last as usize);
+        }
+    }
+
+    /// The non-empty rows of [`CellGrid::for_each_candidate_range_of_sorted`] as
+    /// `(first, end)` index pairs, in order (empty when no particle of `set` lies in the
+    /// cells around).
+    #[inline(always)]
+    pub fn candidate_rows_of_sorted<'c>(
+        &self,
+        of: ParticleSet,
+        k: usize,
+        set: ParticleSet,
+        cache: &'c mut CandidateRows,
+    ) -> &'c [(u32, u32)] {
         let starts = match of {
             ParticleSet::Fluid => &self.fluid_start,
             ParticleSet::Boundary => &self.boundary_start,
         };
         let cell = cache.cell_of_sorted(starts, k);
         let key = (RowsKey::Sorted(of, cell), set);
-        if cache.key == Some(key) {
-            cache.visit(visit);
-            return;
+        if cache.key != Some(key) {
+            let [nx, ny, _] = self.dims;
+            let coords = [
+                (cell % nx) as i64,
+                (cell / nx % ny) as i64,
+                (cell / (nx * ny)) as i64,
+            ];
+            self.fill_rows(key, coords, cache);
         }
-        let [nx, ny, _] = self.dims;
-        let coords = [
-            (cell % nx) as i64,
-            (cell / nx % ny) as i64,
-            (cell / (nx * ny)) as i64,
-        ];
-        self.visit_cached_rows(key, coords, cache, visit);
+        &cache.rows[..cache.count]
     }
 
     /// Visits the rows of `cache`, filled first with the rows around `coords` when they
@@ -435,15 +450,21 @@ impl CellGrid {
         visit: impl FnMut(Range<usize>),
     ) {
         if cache.key != Some(key) {
-            let mut count = 0;
-            self.for_each_range_around(coords, key.1, |range| {
-                cache.rows[count] = (range.start as u32, range.end as u32);
-                count += 1;
-            });
-            cache.count = count;
-            cache.key = Some(key);
+            self.fill_rows(key, coords, cache);
         }
         cache.visit(visit);
+    }
+
+    /// Fills `cache` with the rows of `key.1` around the cell of coordinates `coords`.
+    #[inline(always)]
+    fn fill_rows(&self, key: (RowsKey, ParticleSet), coords: [i64; 3], cache: &mut CandidateRows) {
+        let mut count = 0;
+        self.for_each_range_around(coords, key.1, |range| {
+            cache.rows[count] = (range.start as u32, range.end as u32);
+            count += 1;
+        });
+        cache.count = count;
+        cache.key = Some(key);
     }
 
     /// [`CellGrid::for_each_neighbour`] through the rows of `cache`
