@@ -108,15 +108,19 @@ impl<V: Vector> Simulation<V> {
             Some(air) if p.is_air(i) => air,
             _ => (lo, hi),
         };
-        let bad = (0..nf)
+        let is_bad = |i: usize| {
+            let (lo, hi) = band_of(i);
+            !(p.position[i].is_finite_vector()
+                && p.velocity[i].is_finite_vector()
+                && (p.density[i] >= lo || p.neighbours[i] < bulk)
+                && p.density[i] <= hi)
+        };
+        // The first bad particle: a plain loop per chunk (a parallel search item by item
+        // cost eight times the checks), the first chunk's find wins.
+        let bad = (0..nf.div_ceil(SCAN_CHUNK))
             .into_par_iter()
-            .with_min_len(SCAN_CHUNK)
-            .find_first(|&i| {
-                let (lo, hi) = band_of(i);
-                !(p.position[i].is_finite_vector()
-                    && p.velocity[i].is_finite_vector()
-                    && (p.density[i] >= lo || p.neighbours[i] < bulk)
-                    && p.density[i] <= hi)
+            .find_map_first(|chunk| {
+                (chunk * SCAN_CHUNK..((chunk + 1) * SCAN_CHUNK).min(nf)).find(|&i| is_bad(i))
             });
         if let Some(i) = bad {
             let (quantity, reason) = if !p.position[i].is_finite_vector()
