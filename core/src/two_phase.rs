@@ -240,24 +240,24 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         let water = &self.water;
         let x_i = input.position[i];
         let r2_max = water.kernel.radius_squared;
+        let (fluid, wall) = (ParticleSet::Fluid, ParticleSet::Boundary);
+        let rows = input.grid.candidate_rows_of_sorted(fluid, i, wall, wall_rows);
+        if rows.is_empty() {
+            return;
+        }
         let mut batch = [0u32; PAIR_BATCH + LANES];
         let mut count = 0usize;
-        input.grid.for_each_candidate_range_cached(
-            x_i,
-            ParticleSet::Boundary,
-            wall_rows,
-            |range| {
-                scan_candidates(
-                    input.position,
-                    range,
-                    x_i,
-                    r2_max,
-                    &mut batch,
-                    &mut count,
-                    |full| self.wall_batch(input, particle, x_i, full, sums),
-                );
-            },
-        );
+        for &(first, last) in rows {
+            scan_candidates(
+                input.position,
+                first as usize..last as usize,
+                x_i,
+                r2_max,
+                &mut batch,
+                &mut count,
+                |full| self.wall_batch(input, particle, x_i, full, sums),
+            );
+        }
         self.wall_batch(input, particle, x_i, &batch[..count], sums);
     }
 
