@@ -236,6 +236,29 @@ pub(crate) fn scan_candidates<V: Vector>(
     }
 }
 
+/// The candidates of `rows` (`(first, end)` index ranges, as from
+/// [`CellGrid::candidate_rows_of_sorted`]) inside the support of `x_i`, in batches
+/// ([`scan_candidates`]): `flush` gets each batch as it fills, then the rest (possibly
+/// empty).
+#[inline(always)]
+pub(crate) fn scan_rows<V: Vector>(
+    positions: &[V],
+    rows: &[(u32, u32)],
+    x_i: V,
+    r2_max: f64,
+    mut flush: impl FnMut(&[u32]),
+) {
+    let mut batch = [0u32; PAIR_BATCH + LANES];
+    let mut count = 0usize;
+    for &(first, last) in rows {
+        let range = first as usize..last as usize;
+        scan_candidates(
+            positions, range, x_i, r2_max, &mut batch, &mut count, &mut flush,
+        );
+    }
+    flush(&batch[..count]);
+}
+
 /// What the interaction pass reads.
 pub struct PassInput<'a, V: Vector> {
     /// The neighbour grid (particles sorted by cell).
@@ -730,23 +753,9 @@ impl<K: Kernel, Vis, Diff> FusedPass<K, Vis, Diff> {
         if !rows.is_empty() {
             let particle = self.context(i, input);
             let mut lanes = LaneSums::zero();
-            let mut batch = [0u32; PAIR_BATCH + LANES];
-            let mut count = 0usize;
-            for &(first, last) in rows {
-                scan_candidates(
-                    input.position,
-                    first as usize..last as usize,
-                    x_i,
-                    r2_max,
-                    &mut batch,
-                    &mut count,
-                    |full| {
-                        self.evaluate_wall_batch(input, &particle, x_i, full, &mut sums, &mut lanes)
-                    },
-                );
-            }
-            let last = &batch[..count];
-            self.evaluate_wall_batch(input, &particle, x_i, last, &mut sums, &mut lanes);
+            scan_rows(input.position, rows, x_i, r2_max, |batch| {
+                self.evaluate_wall_batch(input, &particle, x_i, batch, &mut sums, &mut lanes)
+            });
             sums.absorb(&lanes);
         }
         let acceleration = sums.acceleration + input.body_acceleration;

@@ -57,29 +57,21 @@ pub enum ParticleSet {
 const MAX_ROWS: usize = (2 * MAX_REACH + 1) * (2 * MAX_REACH + 1);
 
 /// The non-empty candidate rows of the last cell a run of queries fell in
-/// ([`CellGrid::for_each_candidate_range_cached`]). Particles sorted by cell come in runs of
-/// one cell, whose queries visit the same rows: the rows are looked up once per run, and a
-/// particle far from every candidate (a wall particle deep in the wall, a fluid particle far
-/// from the walls) costs one comparison instead of a lookup per row. A cache holds ranges
-/// of one sort of one grid: start a new one (`CandidateRows::default()`) for each pass.
+/// ([`CellGrid::for_each_candidate_range_of_sorted`]). Particles sorted by cell come in runs
+/// of one cell, whose queries visit the same rows: the rows are looked up once per run, and
+/// a particle far from every candidate (a wall particle deep in the wall, a fluid particle
+/// far from the walls) costs one comparison instead of a lookup per row. A cache holds
+/// ranges of one sort of one grid: start a new one (`CandidateRows::default()`) for each
+/// pass.
 #[derive(Clone, Debug)]
 pub struct CandidateRows {
-    /// The cell and the set of the rows, or `None` before the first query.
-    key: Option<(RowsKey, ParticleSet)>,
+    /// The rows' key: the set of the querying particles, the cell they were sorted into and
+    /// the set queried; `None` before the first query.
+    key: Option<(ParticleSet, usize, ParticleSet)>,
     count: usize,
     rows: [(u32, u32); MAX_ROWS],
-    /// The cell the last particle of a sorted query was sorted into
-    /// ([`CellGrid::for_each_candidate_range_of_sorted`]).
+    /// The cell the last querying particle was sorted into.
     sorted_cell: usize,
-}
-
-/// The cell whose rows a [`CandidateRows`] holds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum RowsKey {
-    /// The cell of a point, by its coordinates.
-    Point([i64; 3]),
-    /// The cell a particle of this set was sorted into, by its index.
-    Sorted(ParticleSet, usize),
 }
 
 impl Default for CandidateRows {
@@ -94,14 +86,6 @@ impl Default for CandidateRows {
 }
 
 impl CandidateRows {
-    /// Calls `visit` on each cached row.
-    #[inline(always)]
-    fn visit(&self, mut visit: impl FnMut(Range<usize>)) {
-        for &(first, last) in &self.rows[..self.count] {
-            visit(first as usize..last as usize);
-        }
-    }
-
     /// The cell that particle `k` was sorted into, given the cell starts of its set: found
     /// from the last one by walking forward (queries come in index order), or by bisection.
     #[inline(always)]
@@ -374,25 +358,10 @@ impl CellGrid {
         }
     }
 
-    /// [`CellGrid::for_each_candidate_range`] through the rows of `cache`, looked up again
-    /// only when `p` lies in another cell than the last query's: the same ranges in the
-    /// same order.
-    #[inline(always)]
-    pub fn for_each_candidate_range_cached<V: Vector>(
-        &self,
-        p: V,
-        set: ParticleSet,
-        cache: &mut CandidateRows,
-        visit: impl FnMut(Range<usize>),
-    ) {
-        let coords = self.coords(p);
-        self.visit_cached_rows((RowsKey::Point(coords), set), coords, cache, visit);
-    }
-
-    /// [`CellGrid::for_each_candidate_range_cached`] around the cell that particle `k` of
-    /// `of` (its index among all particles) was sorted into, rather than the cell of its
-    /// present position: no coordinates to compute, and a run of particles of one cell
-    /// shares its rows. While no particle has moved more than the cells' margin since the
+    /// [`CellGrid::for_each_candidate_range`] around the cell that particle `k` of `of` (its
+    /// index among all particles) was sorted into, rather than the cell of its present
+    /// position, through the rows of `cache`: no coordinates to compute, and a run of
+    /// particles of one cell (they are sorted by cell) looks its rows up once. While no particle has moved more than the cells' margin since the
     /// sort (the assumption of the whole step, module docs), both give the same neighbours
     /// in the same order: a row of cells holds its particles in index order, rows come in
     /// index order, and a neighbour lies in the rows around either cell.
@@ -426,7 +395,7 @@ impl CellGrid {
             ParticleSet::Boundary => &self.boundary_start,
         };
         let cell = cache.cell_of_sorted(starts, k);
-        let key = (RowsKey::Sorted(of, cell), set);
+        let key = (of, cell, set);
         if cache.key != Some(key) {
             let [nx, ny, _] = self.dims;
             let coords = [
@@ -434,59 +403,19 @@ impl CellGrid {
                 (cell / nx % ny) as i64,
                 (cell / (nx * ny)) as i64,
             ];
-            self.fill_rows(key, coords, cache);
+            let mut count = 0;
+            self.for_each_range_around(coords, set, |range| {
+                cache.rows[count] = (range.start as u32, range.end as u32);
+                count += 1;
+            });
+            cache.count = count;
+            cache.key = Some(key);
         }
         &cache.rows[..cache.count]
     }
 
-    /// Visits the rows of `cache`, filled first with the rows around `coords` when they
-    /// are not those of `key`.
-    #[inline(always)]
-    fn visit_cached_rows(
-        &self,
-        key: (RowsKey, ParticleSet),
-        coords: [i64; 3],
-        cache: &mut CandidateRows,
-        visit: impl FnMut(Range<usize>),
-    ) {
-        if cache.key != Some(key) {
-            self.fill_rows(key, coords, cache);
-        }
-        cache.visit(visit);
-    }
-
-    /// Fills `cache` with the rows of `key.1` around the cell of coordinates `coords`.
-    #[inline(always)]
-    fn fill_rows(&self, key: (RowsKey, ParticleSet), coords: [i64; 3], cache: &mut CandidateRows) {
-        let mut count = 0;
-        self.for_each_range_around(coords, key.1, |range| {
-            cache.rows[count] = (range.start as u32, range.end as u32);
-            count += 1;
-        });
-        cache.count = count;
-        cache.key = Some(key);
-    }
-
-    /// [`CellGrid::for_each_neighbour`] through the rows of `cache`
-    /// ([`CellGrid::for_each_candidate_range_cached`]).
-    #[inline(always)]
-    pub fn for_each_neighbour_cached<V: Vector>(
-        &self,
-        p: V,
-        positions: &[V],
-        radius_squared: f64,
-        set: ParticleSet,
-        cache: &mut CandidateRows,
-        mut visit: impl FnMut(usize, V, f64),
-    ) {
-        self.for_each_candidate_range_cached(p, set, cache, |range| {
-            visit_within(p, positions, range, radius_squared, &mut visit)
-        });
-    }
-
-    /// [`CellGrid::for_each_neighbour_cached`] of particle `k` of `of` at `p`, through the
-    /// rows around the cell it was sorted into
-    /// ([`CellGrid::for_each_candidate_range_of_sorted`]).
+    /// [`CellGrid::for_each_neighbour`] of particle `k` of `of` at `p`, through the rows
+    /// around the cell it was sorted into ([`CellGrid::for_each_candidate_range_of_sorted`]).
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub fn for_each_neighbour_of_sorted<V: Vector>(

@@ -29,7 +29,7 @@
 //! phases; the scene checks refuse the others.
 
 use crate::force::{
-    gather_lanes, half_stencil_pass, lane_part, scan_candidates, FusedPass, PairContext,
+    gather_lanes, half_stencil_pass, lane_part, scan_candidates, scan_rows, FusedPass, PairContext,
     PairTraversal, PassInput, PassOutput, PassStats, SharedSums, MAX_CHUNK, MIN_CHUNK, PAIR_BATCH,
 };
 use crate::kernel::Kernel;
@@ -241,24 +241,15 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         let x_i = input.position[i];
         let r2_max = water.kernel.radius_squared;
         let (fluid, wall) = (ParticleSet::Fluid, ParticleSet::Boundary);
-        let rows = input.grid.candidate_rows_of_sorted(fluid, i, wall, wall_rows);
+        let rows = input
+            .grid
+            .candidate_rows_of_sorted(fluid, i, wall, wall_rows);
         if rows.is_empty() {
             return;
         }
-        let mut batch = [0u32; PAIR_BATCH + LANES];
-        let mut count = 0usize;
-        for &(first, last) in rows {
-            scan_candidates(
-                input.position,
-                first as usize..last as usize,
-                x_i,
-                r2_max,
-                &mut batch,
-                &mut count,
-                |full| self.wall_batch(input, particle, x_i, full, sums),
-            );
-        }
-        self.wall_batch(input, particle, x_i, &batch[..count], sums);
+        scan_rows(input.position, rows, x_i, r2_max, |batch| {
+            self.wall_batch(input, particle, x_i, batch, sums)
+        });
     }
 
     /// The wall pairs (i, j) of a batch: LANES at a time, the rest one by one.

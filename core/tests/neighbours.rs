@@ -172,7 +172,8 @@ fn moved_points_are_still_found_within_the_margin_of_the_last_sort() {
     // The cells are sorted once per step and queried during its stages: points that moved
     // since the sort by less than half the grid's margin (cells of 1.05 radii, as in a
     // scene) must all still be found.
-    // On grids of 1 to 3 cells per radius, and through the cached rows too.
+    // On grids of 1 to 3 cells per radius, and through the rows of the cells the points were
+    // sorted into too.
     for reach in 1..=3 {
         moved_points_are_found::<DVec2>(0.2, reach);
         moved_points_are_found::<DVec3>(0.1, reach);
@@ -208,7 +209,6 @@ fn moved_points_are_found<V: ressac_core::Vector>(depth: f64, reach: usize) {
         .collect();
     let r2 = radius * radius;
     let mut pairs = 0usize;
-    let mut rows = CandidateRows::default();
     let mut sorted_rows = CandidateRows::default();
     let mut crossed = 0usize;
     for (a, p) in moved.iter().enumerate() {
@@ -217,13 +217,7 @@ fn moved_points_are_found<V: ressac_core::Vector>(depth: f64, reach: usize) {
         }
         let mut found = Vec::new();
         grid.for_each_neighbour(*p, &moved, r2, ParticleSet::Fluid, |b, _, _| found.push(b));
-        let mut cached = Vec::new();
         let set = ParticleSet::Fluid;
-        grid.for_each_neighbour_cached(*p, &moved, r2, set, &mut rows, |b, _, _| cached.push(b));
-        assert_eq!(
-            cached, found,
-            "the cached rows: the same neighbours in the same order"
-        );
         // Around the cell the point was sorted into instead of the cell it lies in now.
         let mut sorted = Vec::new();
         grid.for_each_neighbour_of_sorted(
