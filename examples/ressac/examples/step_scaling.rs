@@ -537,8 +537,27 @@ fn scaling<V: Vector>(
     print_stage_times(pools, &sims, rounds);
 }
 
+/// The command line, for `--help` and for a malformed one.
+const USAGE: &str =
+    "usage: step_scaling [ROUNDS] [n,n,...] [--3d | --only-3d] [--f64] [--leave-out]
+  ROUNDS      interleaved rounds per configuration (default 20)
+  n,n,...     particles across the dam-break column, 2 n² fluid particles (default 50,100,200)
+  --3d        also SPHERIC benchmark 2 in 3D; --only-3d: the 3D tables alone
+  --f64       the scaling tables with the fluid pairs in double precision
+  --leave-out the leave-out tables alone";
+
+/// Prints what is wrong with the command line and the usage, and exits with status 2.
+fn refuse(what: &str) -> ! {
+    eprintln!("step_scaling: {what}\n{USAGE}");
+    std::process::exit(2)
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.iter().any(|a| a == "--help" || a == "-h") {
+        println!("{USAGE}");
+        return;
+    }
     let (flags, positional): (Vec<&String>, Vec<&String>) =
         args.iter().partition(|a| a.starts_with("--"));
     let (mut two_d, mut three_d) = (true, false);
@@ -550,7 +569,7 @@ fn main() {
             "--only-3d" => (two_d, three_d) = (false, true),
             "--f64" => precision.push("run.pair_precision=\"F64\""),
             "--leave-out" => only_leave_out = true,
-            other => panic!("unknown option {other} (--3d, --only-3d, --f64, --leave-out)"),
+            other => refuse(&format!("unknown option {other}")),
         }
     }
     if !precision.is_empty() {
@@ -558,12 +577,25 @@ fn main() {
             "Fluid pairs in double precision (run.pair_precision = \"F64\") in the scaling tables."
         );
     }
-    let rounds: usize = positional
-        .first()
-        .map_or(20, |a| a.parse().expect("ROUNDS"));
-    let sizes: Vec<usize> = positional.get(1).map_or(vec![50, 100, 200], |a| {
-        a.split(',').map(|n| n.parse().expect("n")).collect()
+    let rounds: usize = positional.first().map_or(20, |a| match a.parse() {
+        Ok(rounds) if rounds > 0 => rounds,
+        _ => refuse(&format!(
+            "ROUNDS must be a positive whole number, not {a:?}"
+        )),
     });
+    let sizes: Vec<usize> = positional.get(1).map_or(vec![50, 100, 200], |a| {
+        a.split(',')
+            .map(|n| match n.parse() {
+                Ok(n) if n > 0 => n,
+                _ => refuse(&format!(
+                    "each n must be a positive whole number, not {n:?}"
+                )),
+            })
+            .collect()
+    });
+    if positional.len() > 2 {
+        refuse(&format!("unexpected argument {:?}", positional[2]));
+    }
     let pools: Vec<rayon::ThreadPool> = [1, 2]
         .iter()
         .map(|&t| {
