@@ -80,25 +80,37 @@ impl Default for CandidateRows {
             key: None,
             count: 0,
             rows: [(0, 0); MAX_ROWS],
-            sorted_cell: 0,
+            // No cell yet: the first query bisects.
+            sorted_cell: usize::MAX,
         }
     }
 }
 
 impl CandidateRows {
-    /// The cell that particle `k` was sorted into, given the cell starts of its set: found
-    /// from the last one by walking forward (queries come in index order), or by bisection.
+    /// The cell that particle `k` was sorted into, given the cell starts of its set: a few
+    /// cells on from the last query's (queries come in index order), else by bisection.
     #[inline(always)]
     fn cell_of_sorted(&mut self, starts: &[u32], k: usize) -> usize {
+        // Cells walked before bisecting: consecutive particles are usually in one cell or
+        // the next; a gap of empty cells (a row's end) or a new task's first query bisects.
+        const WALK: usize = 4;
         let k = k as u32;
+        let cells = starts.len() - 1;
         let mut cell = self.sorted_cell;
-        if cell + 1 >= starts.len() || k < starts[cell] {
-            // The first query, or one behind the last: bisect (the starts never decrease).
-            cell = starts.partition_point(|&s| s <= k).saturating_sub(1);
+        if cell < cells && starts[cell] <= k {
+            for _ in 0..WALK {
+                if k < starts[cell + 1] {
+                    self.sorted_cell = cell;
+                    return cell;
+                }
+                cell += 1;
+                if cell == cells {
+                    break;
+                }
+            }
         }
-        while starts[cell + 1] <= k {
-            cell += 1;
-        }
+        // The last cell starting at or before k (the starts never decrease).
+        cell = starts.partition_point(|&s| s <= k).saturating_sub(1);
         self.sorted_cell = cell;
         cell
     }
