@@ -373,10 +373,11 @@ impl CellGrid {
     /// [`CellGrid::for_each_candidate_range`] around the cell that particle `k` of `of` (its
     /// index among all particles) was sorted into, rather than the cell of its present
     /// position, through the rows of `cache`: no coordinates to compute, and a run of
-    /// particles of one cell (they are sorted by cell) looks its rows up once. While no particle has moved more than the cells' margin since the
-    /// sort (the assumption of the whole step, module docs), both give the same neighbours
-    /// in the same order: a row of cells holds its particles in index order, rows come in
-    /// index order, and a neighbour lies in the rows around either cell.
+    /// particles of one cell (they are sorted by cell) looks its rows up once. While no
+    /// particle has moved more than the cells' margin since the sort (the assumption of the
+    /// whole step, module docs), both give the same neighbours in the same order: a row of
+    /// cells holds its particles in index order, rows come in index order, and a neighbour
+    /// lies in the rows around either cell.
     #[inline(always)]
     pub fn for_each_candidate_range_of_sorted(
         &self,
