@@ -92,6 +92,11 @@ enum Command {
         /// Leave out the report's stability section.
         #[arg(long)]
         no_stability: bool,
+        /// Run only these cases' matrices, comma-separated (dam_break, sloshing, obstacle,
+        /// lobovsky; default: all). Two processes given disjoint cases can fill one output
+        /// folder; a last `--reuse` run over all cases then writes the whole report.
+        #[arg(long, value_delimiter = ',', value_name = "CASE,...")]
+        cases: Vec<String>,
         /// Override a scene value of every SPH run, after its set (repeatable), for example
         /// `--set 'run.pair_precision="F32"'`; the report lists the overrides.
         #[arg(long = "set", value_name = "KEY=VALUE")]
@@ -369,11 +374,13 @@ fn main() -> ExitCode {
             threads,
             reuse,
             no_stability,
+            cases,
             sets,
             quiet,
         } => {
             let mut options = ValidateOptions::new(if full { Mode::Full } else { Mode::Quick });
             options.threads = threads;
+            options.cases = cases;
             options.sph_overrides = sets;
             options.reuse = reuse;
             options.stability = !no_stability;

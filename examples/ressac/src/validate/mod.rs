@@ -266,6 +266,9 @@ pub fn matrix(mode: Mode) -> Vec<RunSpec> {
     runs
 }
 
+/// The cases of the matrix, as `ressac validate --cases` names them.
+pub const CASES: [&str; 4] = ["dam_break", "sloshing", "obstacle", "lobovsky"];
+
 /// End time of case 4, s: t* = t sqrt(g/H) = 8, past the water levels' t* ≤ 7.
 pub const LOBOVSKY_END: f64 = 1.4;
 
@@ -403,6 +406,9 @@ pub struct ValidateOptions {
     pub stability: bool,
     /// Scene overrides added to every SPH run after its set (`ressac validate --set`).
     pub sph_overrides: Vec<String>,
+    /// The cases whose runs are made (`ressac validate --cases`, names of [`CASES`]); empty:
+    /// all of them.
+    pub cases: Vec<String>,
 }
 
 impl ValidateOptions {
@@ -414,6 +420,7 @@ impl ValidateOptions {
             reuse: false,
             stability: true,
             sph_overrides: Vec::new(),
+            cases: Vec::new(),
         }
     }
 }
@@ -436,8 +443,17 @@ pub fn validate(
     on_start: &mut dyn FnMut(usize, usize, &str),
     progress: &mut (dyn FnMut(f64, f64) + Send),
 ) -> Result<ValidationOutcome, CliError> {
-    create_output_dir(out)?;
     let mut specs = matrix(options.mode);
+    if !options.cases.is_empty() {
+        if let Some(unknown) = options.cases.iter().find(|c| !CASES.contains(&c.as_str())) {
+            return Err(CliError::Input(format!(
+                "--cases: unknown case \"{unknown}\" (the cases are {})",
+                CASES.join(", ")
+            )));
+        }
+        specs.retain(|s| options.cases.iter().any(|c| c == s.case));
+    }
+    create_output_dir(out)?;
     for spec in specs.iter_mut().filter(|s| s.method == "sph") {
         spec.overrides.extend(options.sph_overrides.iter().cloned());
         if let Some(threads) = options.threads {
@@ -585,5 +601,25 @@ mod tests {
                 "output.vtk_interval=0"
             ]
         );
+    }
+    #[test]
+    fn an_unknown_case_is_refused_before_any_run() {
+        let out = std::env::temp_dir().join(format!("ressac_cases_{}", std::process::id()));
+        let mut options = ValidateOptions::new(Mode::Quick);
+        options.cases = vec!["dam_break".into(), "dambreak".into()];
+        let result = validate(&options, &out, &mut |_, _, _| {}, &mut |_, _| {});
+        let Err(CliError::Input(message)) = result else {
+            panic!("an unknown case was accepted");
+        };
+        assert_eq!(
+            message,
+            "--cases: unknown case \"dambreak\" (the cases are dam_break, sloshing, obstacle, lobovsky)"
+        );
+        // Refused before the output folder was made, so nothing ran.
+        assert!(!out.exists());
+        // Every case of the matrix has its name in CASES.
+        for mode in [Mode::Quick, Mode::Full] {
+            assert!(matrix(mode).iter().all(|r| CASES.contains(&r.case)));
+        }
     }
 }

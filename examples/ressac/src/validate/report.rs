@@ -43,6 +43,10 @@ pub fn write(
         ),
     ] {
         let runs: Vec<&RunResult> = results.iter().filter(|r| r.spec.case == case).collect();
+        if runs.is_empty() {
+            // A case left out by `--cases`.
+            continue;
+        }
         let _ = writeln!(md, "## {title}\n");
         case_table(&mut md, case, &runs);
         profile_table(&mut md, case, &runs);
