@@ -9,7 +9,7 @@ use common::{gauges, scenes, temp_dir};
 use ressac_core::run::run_scene;
 use ressac_core::simulation::Simulation;
 use ressac_core::{DVec2, Scene};
-use ressac_examples::validate::two_phase_smoothing;
+use ressac_examples::validate::{two_phase_smoothing, TWO_PHASE_SMOOTHING_RATIO};
 use ressac_examples::{link_plugins, load_scene, metrics};
 
 const G: f64 = 9.81;
@@ -514,4 +514,20 @@ fn air_over_water_stays_at_rest_in_3d() {
             && (air_now - air_mass).abs() <= 1e-12 * air_mass,
         "each phase keeps its mass"
     );
+}
+
+/// `examples/scenes/air_over_water.toml` (the closed tank of docs/two-phase.md's drift
+/// table) builds with its air filling the free half of the tank.
+#[test]
+fn the_closed_tank_scene_file_fills_its_free_half_with_air() {
+    let text = include_str!("../../scenes/air_over_water.toml");
+    let (scene, sim) = build(text, &[]);
+    let p = &sim.system.particles;
+    assert_eq!(
+        p.air_count(),
+        16 * 16,
+        "air above 0.08 m of water, dx = 0.005 m"
+    );
+    assert_eq!(p.fluid_count - p.air_count(), 16 * 16);
+    assert_eq!(scene.resolution.smoothing_ratio, TWO_PHASE_SMOOTHING_RATIO);
 }
