@@ -60,7 +60,7 @@ struct VofReference {
 /// Fills every result's `errors`; a run file that does not read is an error naming it.
 pub fn compute(results: &mut [RunResult]) -> Result<(), CliError> {
     let mut references = HashMap::new();
-    for case in ["sloshing", "obstacle", "dam_break", "lobovsky"] {
+    for case in super::CASES {
         if let Some(r) = super::finest_vof(results.iter().filter(|r| r.spec.case == case)) {
             let reference = VofReference {
                 gauges: r.gauges()?,
