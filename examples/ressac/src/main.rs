@@ -70,7 +70,7 @@ enum Command {
         #[command(flatten)]
         settings: SceneSettings,
     },
-    /// Run the three reference cases with SPH and VOF at three resolutions and write
+    /// Run the four reference cases with SPH and VOF at three resolutions and write
     /// `report.md` with SVG plots.
     Validate {
         /// Coarse resolutions and short runs (minutes; the default).
@@ -93,7 +93,8 @@ enum Command {
         #[arg(long)]
         no_stability: bool,
         /// Run only these cases' matrices, comma-separated (dam_break, sloshing, obstacle,
-        /// lobovsky; default: all). Two processes given disjoint cases can fill one output
+        /// lobovsky; default: all). Two processes given disjoint cases and `--no-stability`
+        /// (each would run the stability section into the same folder) can fill one output
         /// folder; a last `--reuse` run over all cases then writes the whole report.
         #[arg(long, value_delimiter = ',', value_name = "CASE,...")]
         cases: Vec<String>,

@@ -602,6 +602,7 @@ mod tests {
             ]
         );
     }
+
     #[test]
     fn an_unknown_case_is_refused_before_any_run() {
         let out = std::env::temp_dir().join(format!("ressac_cases_{}", std::process::id()));
