@@ -29,6 +29,11 @@ pub trait EquationOfState: EosClone + Debug + Send + Sync {
     fn density(&self, p: f64) -> f64;
     /// Sound speed `sqrt(dp/dρ)` at density `rho`.
     fn sound_speed(&self, rho: f64) -> f64;
+    /// Pressure and sound speed at density `rho` together (a law whose two share work, as
+    /// Tait's `powf`, overrides it).
+    fn state(&self, rho: f64) -> (f64, f64) {
+        (self.pressure(rho), self.sound_speed(rho))
+    }
     /// Pressures and sound speeds for a slice of densities.
     fn evaluate(&self, rho: &[f64], pressure: &mut [f64], sound_speed: &mut [f64]) {
         for ((r, p), c) in rho
@@ -99,6 +104,10 @@ impl EquationOfState for BackgroundPressure {
     #[inline]
     fn sound_speed(&self, rho: f64) -> f64 {
         self.law.sound_speed(rho)
+    }
+    fn state(&self, rho: f64) -> (f64, f64) {
+        let (p, c) = self.law.state(rho);
+        (p + self.pressure, c)
     }
     fn evaluate(&self, rho: &[f64], pressure: &mut [f64], sound_speed: &mut [f64]) {
         self.law.evaluate(rho, pressure, sound_speed);

@@ -33,7 +33,7 @@ use crate::force::{
     PairTraversal, PassInput, PassOutput, PassStats, SharedSums, MAX_CHUNK, MIN_CHUNK, PAIR_BATCH,
 };
 use crate::kernel::Kernel;
-use crate::lanes::{F64s, LANES};
+use crate::lanes::{F64s, VLanes, LANES};
 use crate::neighbours::{CandidateRows, CellBlock, ParticleSet};
 use crate::pair_terms::{DiffusionTerm, ViscosityTerm};
 use crate::particles::AIR_BODY;
@@ -108,15 +108,45 @@ struct SweepParticle {
     pressure: f64,
     /// m_i.
     mass: f64,
+    /// 1/ρ_i, so that the pairs multiply instead of dividing.
+    inverse_density: f64,
 }
 
-/// The sums of fluid particle i over its pairs in the half-stencil sweep.
+/// The sums of fluid particle i over its pairs in the half-stencil sweep: the pairs
+/// evaluated one by one in `acceleration` and the scalars, those evaluated in lanes in one
+/// partial sum per lane (`lane_*`), folded in by [`SweepSums::fold_lanes`] in a fixed order
+/// when i's pairs are done (the same bits on any thread count).
 struct SweepSums<V: Vector> {
     acceleration: V,
     density_rate: f64,
     neighbours: u32,
     /// The largest `max(c_i, c_j) + |μ_ij|` of its pairs.
     max_signal: f64,
+    lane_acceleration: VLanes<V>,
+    lane_density_rate: F64s,
+    lane_signal: F64s,
+}
+
+impl<V: Vector> SweepSums<V> {
+    fn zero() -> Self {
+        Self {
+            acceleration: V::ZERO,
+            density_rate: 0.0,
+            neighbours: 0,
+            max_signal: 0.0,
+            lane_acceleration: VLanes::zero(),
+            lane_density_rate: F64s::splat(0.0),
+            lane_signal: F64s::splat(0.0),
+        }
+    }
+
+    /// Adds the lanes' partial sums to the scalar sums.
+    #[inline(always)]
+    fn fold_lanes(&mut self) {
+        self.acceleration += self.lane_acceleration.sum_lanes();
+        self.density_rate += self.lane_density_rate.sum_lanes();
+        self.max_signal = self.max_signal.max(self.lane_signal.max_lanes());
+    }
 }
 
 impl<V: Vector> TwoPhaseSums<V> {
@@ -364,13 +394,9 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
                 air: input.body[i] == AIR_BODY,
                 pressure: input.pressure[i],
                 mass: input.mass[i],
+                inverse_density: 1.0 / particle.density,
             };
-            let mut sums = SweepSums {
-                acceleration: V::ZERO,
-                density_rate: 0.0,
-                neighbours: 0,
-                max_signal: 0.0,
-            };
+            let mut sums = SweepSums::zero();
             // The candidates inside the support are compacted into a batch, then evaluated
             // LANES pairs at a time (the same bits as one by one).
             let mut batch = [0u32; PAIR_BATCH + LANES];
@@ -397,6 +423,7 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
                 &batch[..count],
                 &mut sums,
             );
+            sums.fold_lanes();
             // SAFETY: i lies in the block, which only this task writes in this phase.
             unsafe { shared.add(i, sums.acceleration, sums.density_rate, sums.neighbours) };
             sums.max_signal
@@ -450,6 +477,7 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         let water = &self.water;
         let (air_i, p_i, mass_i) = (phase_i.air, phase_i.pressure, phase_i.mass);
         let (rho_i, volume_i) = (particle.density, particle.volume);
+        let inverse_rho_i = phase_i.inverse_density;
         let offset = x_i - input.position[j];
         let r2 = offset.norm_squared();
         let pair = water.pair_data(input, particle, j, offset, r2);
@@ -458,9 +486,10 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         let pressure_gradient = pair.gradient * (p_i + input.pressure[j]);
         let divergence = pair.relative_velocity.dot(pair.gradient);
         let viscous = water.viscosity.pair_force(&pair);
-        sums.acceleration += viscous * pair.mass_j - pressure_gradient * (volume_j / rho_i);
+        sums.acceleration += viscous * pair.mass_j - pressure_gradient * (volume_j * inverse_rho_i);
         sums.density_rate += rho_i * volume_j * divergence;
-        let acceleration_j = pressure_gradient * (volume_i / rho_j) - viscous * mass_i;
+        let acceleration_j =
+            pressure_gradient * (volume_i * pair.inverse_density_j) - viscous * mass_i;
         let mut rate_j = rho_j * volume_i * divergence;
         if (input.body[j] == AIR_BODY) == air_i {
             let flux = self.diffusion_of(air_i).density_flux(&pair);
@@ -511,28 +540,35 @@ impl<K: Kernel, Vis, Diff> TwoPhasePass<K, Vis, Diff> {
         let viscous = water.viscosity.pair_force_lanes(&pairs);
         let acceleration_i = viscous
             .scale(pairs.mass_j)
-            .minus(pressure_gradient.scale(volume_j / rho_i));
-        let rate_i = rho_i * volume_j * divergence;
+            .minus(pressure_gradient.scale(volume_j * phase_i.inverse_density));
         let acceleration_j = pressure_gradient
-            .scale(volume_i / rho_j)
+            .scale(F64s::splat(volume_i) * pairs.inverse_density_j)
             .minus(viscous.scale(F64s::splat(mass_i)));
-        let rate_j = rho_j * volume_i * divergence;
-        let flux = self.diffusion_of(air_i).density_flux_lanes(&pairs);
-        let (flux_i, flux_j) = (flux * volume_j, flux * volume_i);
-        let signal = F64s::splat(particle.sound_speed).max(pairs.sound_speed_j) + pairs.mu.abs();
-        for (k, &j) in js.iter().enumerate() {
-            sums.acceleration += acceleration_i.lane(k);
-            sums.density_rate += rate_i.lane(k);
-            let mut rate_j = rate_j.lane(k);
-            // SAFETY: j < body.len() (checked above).
-            if (unsafe { *input.body.get_unchecked(j) } == AIR_BODY) == air_i {
-                sums.density_rate += flux_i.lane(k);
-                rate_j -= flux_j.lane(k);
+        // Density diffusion within a phase only: the lanes whose j is of i's phase.
+        // SAFETY: j < body.len() (checked above).
+        let same_phase = F64s::from_fn(|k| {
+            let air_j = unsafe { *input.body.get_unchecked(js[k]) } == AIR_BODY;
+            if air_j == air_i {
+                1.0
+            } else {
+                0.0
             }
-            sums.max_signal = sums.max_signal.max(signal.lane(k));
-            sums.neighbours += 1;
+        })
+        .gt(F64s::splat(0.5));
+        let flux = same_phase.select(
+            self.diffusion_of(air_i).density_flux_lanes(&pairs),
+            F64s::splat(0.0),
+        );
+        let rate_i = rho_i * volume_j * divergence + flux * volume_j;
+        let rate_j = rho_j * volume_i * divergence - flux * volume_i;
+        let signal = F64s::splat(particle.sound_speed).max(pairs.sound_speed_j) + pairs.mu.abs();
+        sums.lane_acceleration = sums.lane_acceleration.plus(acceleration_i);
+        sums.lane_density_rate += rate_i;
+        sums.lane_signal = sums.lane_signal.max(signal);
+        sums.neighbours += LANES as u32;
+        for (k, &j) in js.iter().enumerate() {
             // SAFETY: as in `sweep_pair`.
-            unsafe { shared.add(j, acceleration_j.lane(k), rate_j, 1) };
+            unsafe { shared.add(j, acceleration_j.lane(k), rate_j.lane(k), 1) };
         }
     }
 

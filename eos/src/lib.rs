@@ -48,6 +48,19 @@ impl Tait {
     pub fn stiffness(&self) -> f64 {
         self.b
     }
+
+    /// `x^((γ−1)/2)` for `x = ρ/ρ0`: c/c0.
+    #[inline(always)]
+    fn speed_power(&self, x: f64) -> f64 {
+        x.powf(0.5 * (self.gamma - 1.0))
+    }
+
+    /// `x^γ` from `s = x^((γ−1)/2)`: `x s²`, so that the pressure and the sound speed of a
+    /// particle take one `powf` between them (the air's γ = 1.4 is not an integer).
+    #[inline(always)]
+    fn pressure_power(&self, x: f64, s: f64) -> f64 {
+        x * s * s
+    }
 }
 
 #[typetag::serde(name = "Tait")]
@@ -67,7 +80,8 @@ impl EquationOfState for Tait {
     }
     #[inline]
     fn pressure(&self, rho: f64) -> f64 {
-        let p = self.b * ((rho / self.rho0).powf(self.gamma) - 1.0);
+        let x = rho / self.rho0;
+        let p = self.b * (self.pressure_power(x, self.speed_power(x)) - 1.0);
         if self.clamp_negative {
             p.max(0.0)
         } else {
@@ -79,7 +93,15 @@ impl EquationOfState for Tait {
     }
     #[inline]
     fn sound_speed(&self, rho: f64) -> f64 {
-        self.c0 * (rho / self.rho0).powf(0.5 * (self.gamma - 1.0))
+        self.c0 * self.speed_power(rho / self.rho0)
+    }
+    fn state(&self, rho: f64) -> (f64, f64) {
+        // One `powf` for both: s = x^((γ−1)/2) gives c = c0 s and x^γ = x s².
+        let x = rho / self.rho0;
+        let s = self.speed_power(x);
+        let p = self.b * (self.pressure_power(x, s) - 1.0);
+        let p = if self.clamp_negative { p.max(0.0) } else { p };
+        (p, self.c0 * s)
     }
     fn evaluate(&self, rho: &[f64], pressure: &mut [f64], sound_speed: &mut [f64]) {
         // γ = 7 is the common case: integer powers are much cheaper than powf.
@@ -106,8 +128,7 @@ impl EquationOfState for Tait {
                 .zip(pressure.iter_mut())
                 .zip(sound_speed.iter_mut())
             {
-                *p = self.pressure(*r);
-                *c = self.sound_speed(*r);
+                (*p, *c) = self.state(*r);
             }
         }
     }
@@ -200,6 +221,40 @@ mod tests {
             assert!((p[k] - tait.pressure(rho[k])).abs() < 1e-9 * b);
             assert!((c[k] - tait.sound_speed(rho[k])).abs() < 1e-12);
         }
+    }
+
+    /// A law with a non-integer γ (the air's 1.4) takes its x^γ from x^((γ−1)/2): the
+    /// pressure stays Tait's to round-off, c² stays dp/dρ, and the batched evaluation
+    /// gives the scalar functions' bits.
+    #[test]
+    fn tait_with_the_air_exponent_matches_eq3() {
+        let mut tait = Tait::new(1.4, 1.0, 1.0);
+        tait.calibrate(EosReference {
+            density: 1.2,
+            sound_speed: 340.0,
+        })
+        .unwrap();
+        let b = tait.stiffness();
+        let rho = [0.7, 1.0, 1.2, 1.25, 1.9];
+        let (mut p, mut c) = ([0.0; 5], [0.0; 5]);
+        tait.evaluate(&rho, &mut p, &mut c);
+        for k in 0..rho.len() {
+            let exact = b * ((rho[k] / 1.2_f64).powf(1.4) - 1.0);
+            assert!(
+                (tait.pressure(rho[k]) - exact).abs() < 1e-14 * b,
+                "ρ = {}",
+                rho[k]
+            );
+            assert_eq!(p[k].to_bits(), tait.pressure(rho[k]).to_bits());
+            assert_eq!(c[k].to_bits(), tait.sound_speed(rho[k]).to_bits());
+            assert_eq!(tait.state(rho[k]), (p[k], c[k]));
+            assert!((tait.density(p[k]) - rho[k]).abs() < 1e-13);
+            let e = 1e-6;
+            let dpdrho = (tait.pressure(rho[k] + e) - tait.pressure(rho[k] - e)) / (2.0 * e);
+            assert!((c[k] * c[k] - dpdrho).abs() < 1e-6 * dpdrho);
+        }
+        assert_eq!(tait.pressure(1.2), 0.0);
+        assert_eq!(tait.sound_speed(1.2), 340.0);
     }
 
     #[test]

@@ -257,8 +257,7 @@ impl<V: Vector> OdeSystem for SphSystem<V> {
                     .for_each(|((((rho, pressure), c), term), body)| {
                         for k in 0..rho.len() {
                             if body[k] == crate::particles::AIR_BODY {
-                                pressure[k] = air.pressure(rho[k]);
-                                c[k] = air.sound_speed(rho[k]);
+                                (pressure[k], c[k]) = air.state(rho[k]);
                                 term[k] = pressure[k] / (rho[k] * rho[k]);
                             }
                         }

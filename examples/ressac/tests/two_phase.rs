@@ -196,16 +196,17 @@ fn phase_masses<V: ressac_core::Vector>(sim: &Simulation<V>) -> (f64, f64) {
 /// the particles along the interface rearranged, for about 1.5 s.
 #[test]
 fn air_over_water_stays_at_rest() {
-    check_air_over_water_at_rest(&[], 12 * 10, Settling::None);
+    check_air_over_water_at_rest(&[], 12 * 10, Settling::StartUp);
 }
 
 /// The same tank with the air on a lattice 1.5 times coarser than the water's
 /// (`air.spacing_factor = 1.5`, the two-phase set's): 8 × 7 air particles fitted to the
 /// 0.12 × 0.1 m above the water (a step of 0.015 × 0.0143 m). The coarser air settles
-/// first: its lattice and the water's rearrange where they meet, with speeds up to 1.4 %
-/// (water, 0.1 s) and 2.2 % (air, 0.45 s) of √(g d) and a step of the pressure level by
-/// 30 Pa near 0.5 s (measured); from 0.6 s the bounds are those of the fine air (water
-/// 0.2–0.63 %, air under 0.3 %, the level within 0.3 Pa; docs/two-phase.md).
+/// first: after the start-up of the fine air, its lattice and the water's rearrange where
+/// they meet, with the air's speeds up to 6.0 % of √(g d) near 0.47 s and a step of the
+/// pressure level by 30 Pa over 0.45–0.55 s (measured every 0.01 s); from 0.6 s the bounds
+/// are those of the fine air (water 0.2–0.63 %, air under 0.3 %, the level within 0.3 Pa;
+/// docs/two-phase.md).
 #[test]
 fn coarse_air_over_water_stays_at_rest() {
     check_air_over_water_at_rest(&["air.spacing_factor=1.5"], 8 * 7, Settling::Until(0.6));
@@ -215,9 +216,12 @@ fn coarse_air_over_water_stays_at_rest() {
 /// pressure level apply.
 #[derive(Clone, Copy)]
 enum Settling {
-    /// The speeds stay within the bound from the start; the level is taken at 0.5 s.
-    None,
-    /// Until this time the speeds may reach 3 % of √(g d); the level is taken then.
+    /// The lattice's start-up only: over the first 0.05 s the pressure waves of the initial
+    /// state reach 3.5 % of √(g d) (measured every 0.01 s: 3.1 % in the water and 3.5 % in
+    /// the air at 0.01–0.02 s, under 1 % from 0.05 s); they may reach 5 %. The level is
+    /// taken at 0.5 s.
+    StartUp,
+    /// Until this time the speeds may reach 8 % of √(g d); the level is taken then.
     Until(f64),
 }
 
@@ -273,13 +277,13 @@ fn coarse_air_fills_the_free_space_and_keeps_clear_of_the_water_and_walls() {
 }
 
 /// Runs the closed tank of [`air_over_water_stays_at_rest`] with `overrides` for 2 s and
-/// checks it every 0.05 s: the interface flat within dx/2, both phases hydrostatic, speeds
+/// checks it every 0.01 s: the interface flat within dx/2, both phases hydrostatic, speeds
 /// below 1 % of √(g d) (after `settling`), the pressure level steady, each phase's mass
 /// kept.
 fn check_air_over_water_at_rest(overrides: &[&str], expected_air: usize, settling: Settling) {
-    let (speed_bound_until, level_from) = match settling {
-        Settling::None => (0.0, 0.5),
-        Settling::Until(t) => (t, t),
+    let (speed_bound_until, settling_bound, level_from) = match settling {
+        Settling::StartUp => (0.05, 0.05, 0.5),
+        Settling::Until(t) => (t, 0.08, t),
     };
     let (width, height, depth, dx) = (0.12, 0.2, 0.1, 0.01);
     let two_phase_h = two_phase_smoothing();
@@ -297,8 +301,9 @@ fn check_air_over_water_at_rest(overrides: &[&str], expected_air: usize, settlin
     let reference_speed = (G * depth).sqrt();
     let mut settled_level = None;
     let mut t = 0.0;
+    // Every 0.01 s: a start-up or settling peak lasts a few hundredths of a second.
     while t < 2.0 - 1e-9 {
-        t += 0.05;
+        t += 0.01;
         run_to(&mut sim, t);
         let state = rest_state(&scene, &sim, depth);
         let context = format!("t = {t:.2} s: {state:?}");
@@ -317,7 +322,7 @@ fn check_air_over_water_at_rest(overrides: &[&str], expected_air: usize, settlin
             );
         }
         let speed_bound = if t < speed_bound_until - 1e-9 {
-            0.03
+            settling_bound
         } else {
             0.01
         };
