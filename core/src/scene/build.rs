@@ -181,10 +181,18 @@ impl Scene {
         );
         system.extra_passes = extra_passes;
         system.air_eos = air_eos;
-        Simulation::new(system, integrator).map_err(|e| SceneError::Plugin {
+        let mut sim = Simulation::new(system, integrator).map_err(|e| SceneError::Plugin {
             plugin: "initial state".into(),
             reason: e.to_string(),
-        })
+        })?;
+        if self.run.relaxation_time > 0.0 {
+            sim.relax(self.run.relaxation_time)
+                .map_err(|e| SceneError::Plugin {
+                    plugin: "run.relaxation_time".into(),
+                    reason: format!("the relaxation before t = 0 failed: {e}"),
+                })?;
+        }
+        Ok(sim)
     }
 
     /// Where the fluid of an open tank becomes spray (see [`SprayLimits`]): the side walls'

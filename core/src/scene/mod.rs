@@ -229,6 +229,13 @@ impl Scene {
         if let Some(motion) = &self.tank.motion {
             motion.validate(d)?;
             self.validate_motion_values(&**motion)?;
+            if self.run.relaxation_time > 0.0 {
+                return Err(SceneError::invalid(
+                    "run.relaxation_time",
+                    self.run.relaxation_time,
+                    "a relaxation before t = 0 needs walls at rest; this tank has a motion",
+                ));
+            }
         }
         self.validate_gauges()?;
         self.validate_time_scales()?;

@@ -137,6 +137,15 @@ pub struct RunControl {
     /// results differ only by the order of the additions.
     #[serde(default)]
     pub cells_per_support: Option<usize>,
+    /// A damped run of this many seconds before t = 0 that lets the initial lattice settle
+    /// into the discrete balance of the scheme (0 or absent: none). The fluid's velocities
+    /// decay with the time constant `run.relaxation_time / 8` during it
+    /// ([`crate::simulation::Simulation::relax`]); then they are set to zero and the run
+    /// starts at t = 0 from the relaxed positions and densities. For states at rest (a tank
+    /// of still water or of air over water): the initial lattice's pressure waves are
+    /// otherwise the largest speeds of such a run. Refused with a tank motion.
+    #[serde(default)]
+    pub relaxation_time: f64,
 }
 fn default_wall_guard() -> bool {
     true
@@ -361,6 +370,13 @@ impl RunControl {
         }
         check_positive("run.gauge_interval", self.gauge_interval)?;
         check_positive("run.density_band", self.density_band)?;
+        if !(self.relaxation_time.is_finite() && self.relaxation_time >= 0.0) {
+            return Err(SceneError::invalid(
+                "run.relaxation_time",
+                self.relaxation_time,
+                "must be zero (no relaxation) or a positive time in s",
+            ));
+        }
         if !(self.checkpoint_interval.is_finite() && self.checkpoint_interval >= 0.0) {
             return Err(SceneError::invalid(
                 "run.checkpoint_interval",

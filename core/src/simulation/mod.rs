@@ -252,6 +252,49 @@ impl<V: Vector> Simulation<V> {
         Ok(sim)
     }
 
+    /// Runs the scheme for `duration` seconds of pseudo-time before t = 0 with the fluid's
+    /// velocities decaying as `exp(−t/τ)`, τ = `duration / 8` (each step multiplies them by
+    /// `exp(−dt/τ)`), then sets them to zero and restarts the clock, the step count and the
+    /// run's statistics at 0 (`run.relaxation_time`). A lattice started with hydrostatic
+    /// densities is not in the scheme's discrete balance (the kernel sums differ near
+    /// walls and interfaces): undamped, that imbalance sends pressure waves through the
+    /// tank at the start (in air over water at rest, 3.5 % of √(g d) in the first 0.04 s,
+    /// docs/two-phase.md). The damped run lets positions and densities settle into that
+    /// balance instead. The walls must be at rest (the scene checks refuse a motion).
+    pub fn relax(&mut self, duration: f64) -> Result<(), RunError> {
+        let damping_time = duration / 8.0;
+        let nf = self.system.particles.fluid_count;
+        while self.time < duration * (1.0 - 1e-12) {
+            let dt = self.advance(duration)?;
+            let keep = (-dt / damping_time).exp();
+            for v in &mut self.system.particles.velocity[..nf] {
+                *v = *v * keep;
+            }
+        }
+        for v in &mut self.system.particles.velocity[..nf] {
+            *v = V::ZERO;
+        }
+        self.time = 0.0;
+        self.step = 0;
+        self.time_steps = TimeStepStats {
+            min_dt: f64::INFINITY,
+            ..Default::default()
+        };
+        self.stage_times = StageTimes::default();
+        self.spray = SprayRecord::default();
+        self.wall_guard = WallGuardRecord::default();
+        let (cells, order) = (&mut self.sort_cells, &mut self.sort_order);
+        let integrator = &mut self.integrator;
+        self.system
+            .sort(true, cells, order, &mut |first, order| {
+                integrator.reorder(first, order, V::DIM)
+            })
+            .map_err(|i| outside_domain(&self.system, 0, 0.0, i))?;
+        self.system.evaluate(0.0)?;
+        self.reference_dt = self.adaptive_time_step().0;
+        Ok(())
+    }
+
     /// The adaptive time step from the last evaluation, and the criterion that bound it.
     /// Criteria after Monaghan (1989) and Monaghan & Kos (1999): dt_cfl = h / max_i(c_i +
     /// max_j |μ_ij|), dt_f = sqrt(h / max|a_i|), dt_ν = 0.125 h² / ν; dt = CFL · min(...).

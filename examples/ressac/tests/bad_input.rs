@@ -53,6 +53,22 @@ fn cases() -> Vec<(&'static str, String, Vec<String>, Vec<&'static str>)> {
             vec!["run.checkpoint_interval", "-0.5", "positive time"],
         ),
         (
+            "negative relaxation time",
+            base.clone(),
+            set("run.relaxation_time=-0.1"),
+            vec!["run.relaxation_time", "-0.1", "positive time"],
+        ),
+        (
+            "a relaxation before t = 0 in a moving tank",
+            base.clone(),
+            vec![
+                "run.relaxation_time=0.1".to_string(),
+                "tank.motion={type=\"SumOfSines\", end=1.0, terms=[{amplitude=0.01, frequency=1.0}]}"
+                    .to_string(),
+            ],
+            vec!["run.relaxation_time", "0.1", "motion"],
+        ),
+        (
             "checkpoint interval below the time step",
             base.clone(),
             set("run.checkpoint_interval=1e-9"),

@@ -196,6 +196,14 @@ fn phase_masses<V: ressac_core::Vector>(sim: &Simulation<V>) -> (f64, f64) {
 /// the particles along the interface rearranged, for about 1.5 s.
 #[test]
 fn air_over_water_stays_at_rest() {
+    check_air_over_water_at_rest(&["run.relaxation_time=0.15"], 12 * 10, Settling::None);
+}
+
+/// The same tank started from its lattice without the relaxation: the initial state's
+/// pressure waves move both phases at up to 3.5 % of √(g d) in the first 0.04 s (see
+/// [`Settling::StartUp`]), and the bounds of the relaxed start hold from 0.05 s on.
+#[test]
+fn air_over_water_without_relaxation_settles_within_0_05_s() {
     check_air_over_water_at_rest(&[], 12 * 10, Settling::StartUp);
 }
 
@@ -212,6 +220,17 @@ fn coarse_air_over_water_stays_at_rest() {
     check_air_over_water_at_rest(&["air.spacing_factor=1.5"], 8 * 7, Settling::Until(0.6));
 }
 
+/// The coarser air relaxed for 0.6 s before t = 0: the lattices' rearrangement happens
+/// during the relaxation, and the bounds hold from the start.
+#[test]
+fn relaxed_coarse_air_over_water_stays_at_rest() {
+    check_air_over_water_at_rest(
+        &["air.spacing_factor=1.5", "run.relaxation_time=0.6"],
+        8 * 7,
+        Settling::None,
+    );
+}
+
 /// How long a tank may take to settle before the 1 % bound on its speeds and the steady
 /// pressure level apply.
 #[derive(Clone, Copy)]
@@ -221,6 +240,9 @@ enum Settling {
     /// the air at 0.01–0.02 s, under 1 % from 0.05 s); they may reach 5 %. The level is
     /// taken at 0.5 s.
     StartUp,
+    /// A relaxed start (`run.relaxation_time`): the 1 % bound from the first sample on,
+    /// the level taken at 0.5 s.
+    None,
     /// Until this time the speeds may reach 8 % of √(g d); the level is taken then.
     Until(f64),
 }
@@ -283,6 +305,7 @@ fn coarse_air_fills_the_free_space_and_keeps_clear_of_the_water_and_walls() {
 fn check_air_over_water_at_rest(overrides: &[&str], expected_air: usize, settling: Settling) {
     let (speed_bound_until, settling_bound, level_from) = match settling {
         Settling::StartUp => (0.05, 0.05, 0.5),
+        Settling::None => (0.0, 0.01, 0.5),
         Settling::Until(t) => (t, 0.08, t),
     };
     let (width, height, depth, dx) = (0.12, 0.2, 0.1, 0.01);
