@@ -54,13 +54,6 @@ impl Tait {
     fn speed_power(&self, x: f64) -> f64 {
         x.powf(0.5 * (self.gamma - 1.0))
     }
-
-    /// `x^γ` from `s = x^((γ−1)/2)`: `x s²`, so that the pressure and the sound speed of a
-    /// particle take one `powf` between them (the air's γ = 1.4 is not an integer).
-    #[inline(always)]
-    fn pressure_power(&self, x: f64, s: f64) -> f64 {
-        x * s * s
-    }
 }
 
 #[typetag::serde(name = "Tait")]
@@ -80,13 +73,7 @@ impl EquationOfState for Tait {
     }
     #[inline]
     fn pressure(&self, rho: f64) -> f64 {
-        let x = rho / self.rho0;
-        let p = self.b * (self.pressure_power(x, self.speed_power(x)) - 1.0);
-        if self.clamp_negative {
-            p.max(0.0)
-        } else {
-            p
-        }
+        self.state(rho).0
     }
     fn density(&self, p: f64) -> f64 {
         self.rho0 * (p / self.b + 1.0).powf(1.0 / self.gamma)
@@ -95,11 +82,13 @@ impl EquationOfState for Tait {
     fn sound_speed(&self, rho: f64) -> f64 {
         self.c0 * self.speed_power(rho / self.rho0)
     }
+    #[inline]
     fn state(&self, rho: f64) -> (f64, f64) {
-        // One `powf` for both: s = x^((γ−1)/2) gives c = c0 s and x^γ = x s².
+        // One `powf` for both: s = x^((γ−1)/2) gives c = c0 s and x^γ = x s² (the air's
+        // γ = 1.4 is not an integer).
         let x = rho / self.rho0;
         let s = self.speed_power(x);
-        let p = self.b * (self.pressure_power(x, s) - 1.0);
+        let p = self.b * (x * s * s - 1.0);
         let p = if self.clamp_negative { p.max(0.0) } else { p };
         (p, self.c0 * s)
     }

@@ -242,14 +242,20 @@ impl<V: Vector> Simulation<V> {
             velocity_jumps,
             next_velocity_jump: 0,
         };
-        sim.reference_dt = sim.adaptive_time_step().0;
-        let nf = sim.system.particles.fluid_count;
-        sim.full_neighbours = sim.system.particles.neighbours[..nf]
+        sim.take_initial_statistics();
+        Ok(sim)
+    }
+
+    /// The time step and the fullest neighbourhood of the initial state, which the
+    /// watchdogs compare the run against (a collapsing step, a thinning neighbourhood).
+    fn take_initial_statistics(&mut self) {
+        self.reference_dt = self.adaptive_time_step().0;
+        let nf = self.system.particles.fluid_count;
+        self.full_neighbours = self.system.particles.neighbours[..nf]
             .iter()
             .copied()
             .max()
             .unwrap_or(0);
-        Ok(sim)
     }
 
     /// Runs the scheme for `duration` seconds of pseudo-time before t = 0 with the fluid's
@@ -291,7 +297,7 @@ impl<V: Vector> Simulation<V> {
             })
             .map_err(|i| outside_domain(&self.system, 0, 0.0, i))?;
         self.system.evaluate(0.0)?;
-        self.reference_dt = self.adaptive_time_step().0;
+        self.take_initial_statistics();
         Ok(())
     }
 
