@@ -657,9 +657,10 @@ fn two_phase_dam_break_in_3d_follows_the_2d_one() {
 /// 0.01 m (125 water and 125 air particles), Ressac's set, 0.3 s. Measured at 0.3 s: the top
 /// water layer at 0.0448 m and the lowest air at 0.0556 m (the interface at 0.05 m); the
 /// water's pressure within 3.4 % of ρ g d of the hydrostatic one from the air's level (mean
-/// −0.4 %); the largest water speed 1.6–2.7 % of √(g d) (bound 4 %); the air's 18 % at
-/// 0.05 s and 7.5 % at 0.3 s (not checked: as in 2D the first air layer settles; the 2D test
-/// checks it after 1.5 s); the air's level 80 Pa below the background by 0.3 s (the closed
+/// −0.4 %); the largest water speed at the checked times (every 0.05 s) 1.6–2.7 % of √(g d)
+/// (bound 4 %; sampled every 0.01 s it peaks at 3.9 % at 0.02 s, the start-up); the air's
+/// up to 27 % at 0.04 s and 17 % at 0.3 s (not checked: the first air layer settles at this
+/// h = 1.6 dx, as in 2D); the air's level 80 Pa below the background by 0.3 s (the closed
 /// tank's drift, docs/two-phase.md), which the check from the air's own level leaves out.
 /// 18 s of one core.
 #[test]
