@@ -135,12 +135,19 @@ fn build_and_drive(
             threads,
             build_time,
         };
+        // A restart's checkpoint replaces the state: no relaxation before it.
         if scene.dimension == 2 {
-            let sim = scene.build_2d()?;
+            let sim = match resume {
+                Some(_) => scene.build_2d_for_restart()?,
+                None => scene.build_2d()?,
+            };
             let context = run(build_start.elapsed());
             drive(&context, sim, resume, progress, complete_summary).map(|(outcome, _)| outcome)
         } else {
-            let sim = scene.build_3d()?;
+            let sim = match resume {
+                Some(_) => scene.build_3d_for_restart()?,
+                None => scene.build_3d()?,
+            };
             let context = run(build_start.elapsed());
             drive(&context, sim, resume, progress, complete_summary).map(|(outcome, _)| outcome)
         }

@@ -55,16 +55,28 @@ impl Scene {
     /// Builds the 2D simulation. The scene must have `dimension = 2` and be validated
     /// ([`Scene::from_toml`] and [`Scene::from_document`] validate).
     pub fn build_2d(&self) -> Result<Simulation<DVec2>, SceneError> {
-        self.build::<DVec2>()
+        self.build::<DVec2>(true)
     }
 
     /// Builds the 3D simulation. The scene must have `dimension = 3` and be validated.
     pub fn build_3d(&self) -> Result<Simulation<DVec3>, SceneError> {
-        self.build::<DVec3>()
+        self.build::<DVec3>(true)
     }
 
-    /// The plugins of this scene for dimension `V`, then the simulation.
-    fn build<V: PluginDimension>(&self) -> Result<Simulation<V>, SceneError> {
+    /// [`Scene::build_2d`] and [`Scene::build_3d`] without the relaxation before t = 0
+    /// (`run.relaxation_time`): for a restart, whose checkpoint replaces the state.
+    pub(crate) fn build_2d_for_restart(&self) -> Result<Simulation<DVec2>, SceneError> {
+        self.build::<DVec2>(false)
+    }
+
+    /// [`Scene::build_2d_for_restart`] in 3D.
+    pub(crate) fn build_3d_for_restart(&self) -> Result<Simulation<DVec3>, SceneError> {
+        self.build::<DVec3>(false)
+    }
+
+    /// The plugins of this scene for dimension `V`, then the simulation, relaxed before
+    /// t = 0 when `relax` and the scene asks for it.
+    fn build<V: PluginDimension>(&self, relax: bool) -> Result<Simulation<V>, SceneError> {
         let spec = self.force_spec();
         let force = V::force_model(&*self.kernel, &spec);
         let wall = V::wall_model(&*self.wall)?;
@@ -78,7 +90,7 @@ impl Scene {
             .iter()
             .map(|p| V::pair_pass(&**p, &context))
             .collect::<Result<_, _>>()?;
-        self.build_with(force, wall, passes)
+        self.build_with(force, wall, passes, relax)
     }
 
     fn build_with<V: Vector>(
@@ -86,6 +98,7 @@ impl Scene {
         force: Box<dyn ForceModel<V>>,
         wall: Box<dyn WallModel<V>>,
         extra_passes: Vec<Box<dyn ExtraPairPass<V>>>,
+        relax: bool,
     ) -> Result<Simulation<V>, SceneError> {
         if self.dimension != V::DIM {
             return Err(SceneError::invalid(
@@ -185,7 +198,7 @@ impl Scene {
             plugin: "initial state".into(),
             reason: e.to_string(),
         })?;
-        if self.run.relaxation_time > 0.0 {
+        if relax && self.run.relaxation_time > 0.0 {
             sim.relax(self.run.relaxation_time)
                 .map_err(|e| SceneError::Plugin {
                     plugin: "run.relaxation_time".into(),

@@ -247,6 +247,16 @@ fn a_restarted_run_writes_the_files_of_the_uninterrupted_run_bit_for_bit() {
         0.08,
         Stop::Kill,
     );
+    // A run relaxed before t = 0 (`run.relaxation_time`): the restart builds without the
+    // relaxation, since the checkpoint replaces the state.
+    restart_matches_uninterrupted(
+        "dam-break-relaxed",
+        &dam_break_text,
+        &dam_break("Symplectic", &["run.relaxation_time=0.01"]),
+        0.06,
+        0.08,
+        Stop::Kill,
+    );
     // Interrupted between two checkpoints, it keeps its state where it stopped.
     restart_matches_uninterrupted(
         "dam-break-symplectic-interrupted",
