@@ -136,6 +136,14 @@ pub struct TimeStepStats {
 }
 
 impl TimeStepStats {
+    /// No step taken yet.
+    pub fn empty() -> Self {
+        Self {
+            min_dt: f64::INFINITY,
+            ..Default::default()
+        }
+    }
+
     /// Counts a step bound by an adaptive `criterion` (fixed steps are counted apart).
     fn count(&mut self, criterion: TimeStepCriterion) {
         match criterion {
@@ -200,10 +208,7 @@ pub struct Simulation<V: Vector> {
 
 impl<V: Vector> Simulation<V> {
     /// Builds the simulation and evaluates the initial derivatives.
-    pub fn new(
-        mut system: SphSystem<V>,
-        integrator: Box<dyn Integrator>,
-    ) -> Result<Self, RunError> {
+    pub fn new(system: SphSystem<V>, integrator: Box<dyn Integrator>) -> Result<Self, RunError> {
         let boundary_moves = system.motion.is_some() && system.frame == MotionFrame::MovingWalls;
         // The jump at t = 0 is the initial relative velocity −X'(0⁺), set by the scene.
         let velocity_jumps = match (&system.motion, system.frame) {
@@ -215,40 +220,41 @@ impl<V: Vector> Simulation<V> {
                 .collect(),
             _ => Vec::new(),
         };
-        let (mut cells, mut order) = (Vec::new(), Vec::new());
-        system
-            .sort(true, &mut cells, &mut order, &mut |_, _| {})
-            .map_err(|i| outside_domain(&system, 0, 0.0, i))?;
-        system.evaluate(0.0)?;
         let mut sim = Self {
             system,
             integrator,
             time: 0.0,
             step: 0,
-            time_steps: TimeStepStats {
-                min_dt: f64::INFINITY,
-                ..Default::default()
-            },
+            time_steps: TimeStepStats::empty(),
             stage_times: StageTimes::default(),
             spray: SprayRecord::default(),
             wall_guard: WallGuardRecord::default(),
             boundary_moves,
             full_neighbours: 0,
-            sort_cells: cells,
-            sort_order: order,
+            sort_cells: Vec::new(),
+            sort_order: Vec::new(),
             filtered: Vec::new(),
             shifts: Vec::new(),
             reference_dt: 0.0,
             velocity_jumps,
             next_velocity_jump: 0,
         };
-        sim.take_initial_statistics();
+        sim.evaluate_initial_state()?;
         Ok(sim)
     }
 
-    /// The time step and the fullest neighbourhood of the initial state, which the
-    /// watchdogs compare the run against (a collapsing step, a thinning neighbourhood).
-    fn take_initial_statistics(&mut self) {
+    /// Sorts the particles, evaluates the derivatives at t = 0 and takes the time step and
+    /// the fullest neighbourhood of that state, which the watchdogs compare the run against
+    /// (a collapsing step, a thinning neighbourhood).
+    fn evaluate_initial_state(&mut self) -> Result<(), RunError> {
+        let (cells, order) = (&mut self.sort_cells, &mut self.sort_order);
+        let integrator = &mut self.integrator;
+        self.system
+            .sort(true, cells, order, &mut |first, order| {
+                integrator.reorder(first, order, V::DIM)
+            })
+            .map_err(|i| outside_domain(&self.system, 0, 0.0, i))?;
+        self.system.evaluate(0.0)?;
         self.reference_dt = self.adaptive_time_step().0;
         let nf = self.system.particles.fluid_count;
         self.full_neighbours = self.system.particles.neighbours[..nf]
@@ -256,6 +262,7 @@ impl<V: Vector> Simulation<V> {
             .copied()
             .max()
             .unwrap_or(0);
+        Ok(())
     }
 
     /// Runs the scheme for `duration` seconds of pseudo-time before t = 0 with the fluid's
@@ -282,23 +289,11 @@ impl<V: Vector> Simulation<V> {
         }
         self.time = 0.0;
         self.step = 0;
-        self.time_steps = TimeStepStats {
-            min_dt: f64::INFINITY,
-            ..Default::default()
-        };
+        self.time_steps = TimeStepStats::empty();
         self.stage_times = StageTimes::default();
         self.spray = SprayRecord::default();
         self.wall_guard = WallGuardRecord::default();
-        let (cells, order) = (&mut self.sort_cells, &mut self.sort_order);
-        let integrator = &mut self.integrator;
-        self.system
-            .sort(true, cells, order, &mut |first, order| {
-                integrator.reorder(first, order, V::DIM)
-            })
-            .map_err(|i| outside_domain(&self.system, 0, 0.0, i))?;
-        self.system.evaluate(0.0)?;
-        self.take_initial_statistics();
-        Ok(())
+        self.evaluate_initial_state()
     }
 
     /// The adaptive time step from the last evaluation, and the criterion that bound it.

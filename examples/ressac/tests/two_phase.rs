@@ -196,7 +196,7 @@ fn phase_masses<V: ressac_core::Vector>(sim: &Simulation<V>) -> (f64, f64) {
 /// the particles along the interface rearranged, for about 1.5 s.
 #[test]
 fn air_over_water_stays_at_rest() {
-    check_air_over_water_at_rest(&["run.relaxation_time=0.15"], 12 * 10, Settling::None);
+    check_air_over_water_at_rest(&["run.relaxation_time=0.15"], 12 * 10, Settling::Relaxed);
 }
 
 /// The same tank started from its lattice without the relaxation: the initial state's
@@ -227,7 +227,7 @@ fn relaxed_coarse_air_over_water_stays_at_rest() {
     check_air_over_water_at_rest(
         &["air.spacing_factor=1.5", "run.relaxation_time=0.6"],
         8 * 7,
-        Settling::None,
+        Settling::Relaxed,
     );
 }
 
@@ -242,7 +242,7 @@ enum Settling {
     StartUp,
     /// A relaxed start (`run.relaxation_time`): the 1 % bound from the first sample on,
     /// the level taken at 0.5 s.
-    None,
+    Relaxed,
     /// Until this time the speeds may reach 8 % of √(g d); the level is taken then.
     Until(f64),
 }
@@ -305,7 +305,7 @@ fn coarse_air_fills_the_free_space_and_keeps_clear_of_the_water_and_walls() {
 fn check_air_over_water_at_rest(overrides: &[&str], expected_air: usize, settling: Settling) {
     let (speed_bound_until, settling_bound, level_from) = match settling {
         Settling::StartUp => (0.05, 0.05, 0.5),
-        Settling::None => (0.0, 0.01, 0.5),
+        Settling::Relaxed => (0.0, 0.01, 0.5),
         Settling::Until(t) => (t, 0.08, t),
     };
     let (width, height, depth, dx) = (0.12, 0.2, 0.1, 0.01);
