@@ -28,6 +28,12 @@ pub trait Motion: MotionClone + Debug + Send + Sync {
     fn validate(&self, _dimension: usize) -> Result<(), crate::SceneError> {
         Ok(())
     }
+    /// True when X is constant for all t (a motion with no terms, as the stability suite's
+    /// still-water cases make from the sloshing scene): such a tank is treated as at rest
+    /// (it may be relaxed before t = 0). False by default.
+    fn is_at_rest(&self) -> bool {
+        false
+    }
 }
 
 /// A jump of a motion's velocity X' at `time`: `jump` = X'(t⁺) − X'(t⁻), m/s.

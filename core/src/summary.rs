@@ -42,7 +42,8 @@ pub struct Summary {
     pub simulated_time: f64,
     /// Wall time of the time loop, s.
     pub wall_time_s: f64,
-    /// Wall time spent building the simulation, s (0 when the caller built it).
+    /// Wall time spent building the simulation, s, with its relaxation before t = 0
+    /// (`run.relaxation_time`); 0 when the caller built it.
     pub build_time_s: f64,
     /// Time steps taken.
     pub steps: u64,

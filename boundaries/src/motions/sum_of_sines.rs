@@ -107,6 +107,12 @@ impl Motion for SumOfSines {
         }
         Ok(())
     }
+    fn is_at_rest(&self) -> bool {
+        // A term moves the tank only with a non-zero amplitude and frequency.
+        self.terms
+            .iter()
+            .all(|term| term.amplitude == 0.0 || term.frequency == 0.0)
+    }
     fn displacement(&self, t: f64) -> [f64; 3] {
         self.along(self.sum(t, 0))
     }

@@ -229,7 +229,7 @@ impl Scene {
         if let Some(motion) = &self.tank.motion {
             motion.validate(d)?;
             self.validate_motion_values(&**motion)?;
-            if self.run.relaxation_time > 0.0 {
+            if self.run.relaxation_time > 0.0 && !motion.is_at_rest() {
                 return Err(SceneError::invalid(
                     "run.relaxation_time",
                     self.run.relaxation_time,

@@ -31,6 +31,12 @@ pub const DAM_BREAK_A: f64 = 0.146;
 /// tank 0.83 s, acoustic crossing of the depth h/c0 = 0.011 s) that the artificial viscosity
 /// damps. One second covers the relaxation and a first sloshing period.
 pub const STILL_WATER_SETTLING: f64 = 1.0;
+/// The relaxation before t = 0 of Ressac's set at rest, s (`run.relaxation_time`; the
+/// velocities decay with τ = 0.125 s meanwhile). Measured in the quick suite (2 s), with the
+/// δ-SPH term's earlier constant hydrostatic gradient: the largest speed after 1 s was
+/// 0.92 / 0.47 / 0.25 % √(gh) relaxed for 0.5 / 1 / 2 s, 1.36 % unrelaxed (with each pair's
+/// own gradient, 0.75 % relaxed for 1 s).
+pub const STILL_WATER_RELAXATION: f64 = 1.0;
 
 /// How a case's run must end.
 #[derive(Clone, Debug, PartialEq)]
@@ -807,9 +813,20 @@ fn still_water_cases(quick: bool) -> Vec<StabilityCase> {
     }
     let mut ressac_still = still("GeneralisedWall", &[]);
     ressac_still.extend(recommended_set());
+    // The square lattice rearranges during the first second or two with every scheme;
+    // a relaxed start (`run.relaxation_time`) lets it do so before t = 0.
+    let mut ressac_relaxed = ressac_still.clone();
+    ressac_relaxed.push(format!("run.relaxation_time={STILL_WATER_RELAXATION}"));
     list.push(StabilityCase {
         name: "still_water_ressac_set".into(),
-        purpose: "sloshing tank at rest, Ressac's default set",
+        purpose: "sloshing tank at rest, Ressac's default set, relaxed for 1 s before t = 0",
+        scene: "sloshing.toml",
+        overrides: ressac_relaxed,
+        criterion: Criterion::completes(still_water_checks()),
+    });
+    list.push(StabilityCase {
+        name: "still_water_ressac_set_unrelaxed".into(),
+        purpose: "the same started on the square lattice at t = 0",
         scene: "sloshing.toml",
         overrides: ressac_still,
         criterion: Criterion::completes(still_water_checks()),
@@ -824,13 +841,26 @@ fn still_water_cases(quick: bool) -> Vec<StabilityCase> {
     list
 }
 
+/// The scene's artificial viscosity α at c0 = 10 √(g 2a) (`dam_break.toml`).
+const DAM_BREAK_ALPHA: f64 = 0.1;
+
 /// The dam break with stiffer and softer equations of state; in quick mode the stiff runs
 /// stop at 0.3 s, when the front reaches the far wall (the front comparison ends there).
+///
+/// The stiff runs hold the artificial viscosity's α c0 fixed (α = 0.1 × 10 / factor): Π ∝
+/// α c0 h acts as a kinematic viscosity ν ≈ α c0 h / 8 in 2D (Monaghan 2005, Rep. Prog.
+/// Phys. 68, 1703), so at a fixed α a stiffer law is a more viscous flow, and its front
+/// lags for that reason alone (0.12 / 0.28 / 0.52 a at c0 = 20 / 40 / 80, docs/validation.md).
+/// At a fixed ν the case isolates what it is for: the compressibility.
 fn stiff_eos_cases(quick: bool) -> Vec<StabilityCase> {
     let mut list = Vec::new();
     for factor in [10, 20, 40, 80] {
         let factor_override = format!("physics.sound_speed_factor={factor}");
-        let mut overrides = dam_break_a20(&[&factor_override]);
+        let alpha_override = format!(
+            "viscosity.alpha={}",
+            DAM_BREAK_ALPHA * 10.0 / f64::from(factor)
+        );
+        let mut overrides = dam_break_a20(&[&factor_override, &alpha_override]);
         if quick {
             for o in overrides
                 .iter_mut()
@@ -852,13 +882,24 @@ fn stiff_eos_cases(quick: bool) -> Vec<StabilityCase> {
             if factor == 10 {
                 "dam break, the paper's c0 = 10 sqrt(g 2a): the reference front"
             } else {
-                "dam break with a stiffer EOS: bounded, the same front as c0 = 10"
+                "dam break with a stiffer EOS at the same α c0: bounded, the same front as c0 = 10"
             },
             "dam_break.toml",
             &overrides,
             Criterion::completes(checks),
         ));
     }
+    let mut fixed_alpha = dam_break_a20(&["physics.sound_speed_factor=40"]);
+    if quick {
+        fixed_alpha[1] = "run.end_time=0.3";
+    }
+    list.push(case(
+        "stiff_eos_c0_40_fixed_alpha",
+        "c0 = 40 sqrt(g 2a) at the scene's α = 0.1: bounded (its front lags, four times as viscous)",
+        "dam_break.toml",
+        &fixed_alpha,
+        Criterion::completes(vec![Check::NoLeakage, Check::QuietDensity]),
+    ));
     list.push(case(
         "soft_eos_c0_3",
         "c0 = 3 sqrt(g 2a): must warn that the sound speed is too low",

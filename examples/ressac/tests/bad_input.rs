@@ -409,6 +409,37 @@ fn every_malformed_scene_gets_a_one_line_error_naming_the_field() {
 }
 
 #[test]
+fn a_relaxation_is_accepted_in_a_tank_whose_motion_keeps_it_at_rest() {
+    link_plugins();
+    let base = still_water_2d(0.008, 1.0, "DynamicBoundary");
+    let with_motion = |terms: &str| {
+        vec![
+            "run.relaxation_time=0.1".to_string(),
+            format!("tank.motion={{type=\"SumOfSines\", end=1.0, terms={terms}}}"),
+        ]
+    };
+    // No terms, or terms without amplitude or frequency: the tank never moves.
+    for terms in [
+        "[]",
+        "[{amplitude=0.0, frequency=1.0}]",
+        "[{amplitude=0.01, frequency=0.0}]",
+    ] {
+        let scene = Scene::from_toml(&base, &with_motion(terms));
+        assert!(scene.is_ok(), "terms = {terms}: {:?}", scene.err());
+    }
+    // One moving term among still ones is a motion.
+    let moving = Scene::from_toml(
+        &base,
+        &with_motion("[{amplitude=0.0, frequency=1.0}, {amplitude=0.01, frequency=1.0}]"),
+    );
+    let Err(error) = moving else {
+        panic!("a moving tank was accepted for a relaxation");
+    };
+    let message = error.to_string();
+    assert!(message.contains("run.relaxation_time"), "{message}");
+}
+
+#[test]
 fn the_command_line_reports_a_bad_scene_with_exit_code_2_and_one_line() {
     let dir = temp_dir("badcli");
     let scene = dir.join("bad.toml");
