@@ -489,30 +489,26 @@ impl ForceSpec {
         match self.diffusion {
             DiffusionChoice::None => pass!(|_| NoDiffusion),
             DiffusionChoice::MolteniColagrossi { delta } => {
-                pass!(|(rho0, c0)| self.density_diffusion::<V>(delta, false, rho0, c0))
+                pass!(|(_, c0)| self.density_diffusion::<V>(delta, false, c0))
             }
             DiffusionChoice::Fourtakas { delta } => {
-                pass!(|(rho0, c0)| self.density_diffusion::<V>(delta, true, rho0, c0))
+                pass!(|(_, c0)| self.density_diffusion::<V>(delta, true, c0))
             }
         }
     }
 
-    /// The δ-SPH term of a phase of rest density `rho0` and sound speed `c0`.
+    /// The δ-SPH term of a phase of sound speed `c0` (its hydrostatic correction takes each
+    /// pair's own ρ/c², [`DensityDiffusion`]).
     fn density_diffusion<V: Vector>(
         &self,
         delta: f64,
         hydrostatic: bool,
-        rho0: f64,
         c0: f64,
     ) -> DensityDiffusion<V> {
         let g = V::from_slice(&self.gravity);
         DensityDiffusion {
             coefficient: delta * self.smoothing_length * c0,
-            hydrostatic_gradient: if hydrostatic {
-                g * (rho0 / (c0 * c0))
-            } else {
-                V::ZERO
-            },
+            hydrostatic_gravity: if hydrostatic { g } else { V::ZERO },
         }
     }
 }

@@ -361,18 +361,29 @@ impl<V: Vector> DiffusionTerm<V> for NoDiffusion {
 /// `dρ_i/dt += δ h c0 Σ_j 2 (ρ_j − ρ_i) (x_j − x_i)·∇_i W_ij / (r² + η²) · m_j/ρ_j`,
 /// optionally with the hydrostatic part of ρ_j − ρ_i removed (Fourtakas et al. 2019,
 /// Comput. Fluids 190), which keeps still water in hydrostatic balance.
+///
+/// The hydrostatic part is taken with the pair's own compressibility: at rest dp/dz = −ρ g
+/// and dp = c² dρ, so dρ/dz = −ρ g / c², and the pair's difference is
+/// `½ (ρ_i/c_i² + ρ_j/c_j²) g·(x_j − x_i)` (symmetric in i and j, so the flux stays
+/// antisymmetric). The gradient ρ0 g / c0² of the incompressible limit is too steep by
+/// (ρ/ρ0)^(γ−2) with Tait's law, 5 % at the floor of a tank whose water is compressed by 1 %
+/// (c0 = 10 √(g h)), and still water's floor pressure then crept up by 0.07 % of ρ g h a
+/// second (docs/validation.md).
 #[derive(Clone, Copy, Debug)]
 pub struct DensityDiffusion<V: Vector> {
     /// δ h c0.
     pub coefficient: f64,
-    /// ρ0 g / c0² (the hydrostatic density gradient per metre along g), or zero.
-    pub hydrostatic_gradient: V,
+    /// g for the hydrostatic correction, or zero without it.
+    pub hydrostatic_gravity: V,
 }
 impl<V: Vector> DiffusionTerm<V> for DensityDiffusion<V> {
     #[inline(always)]
     fn density_flux(&self, p: &PairData<V>) -> f64 {
-        // ρ_j − ρ_i of a fluid at hydrostatic rest: (ρ0 g / c0²)·(x_j − x_i).
-        let hydrostatic = -self.hydrostatic_gradient.dot(p.offset);
+        // ρ_j − ρ_i of a fluid at hydrostatic rest: ½ (ρ_i/c_i² + ρ_j/c_j²) g·(x_j − x_i).
+        let compressibility = 0.5
+            * (p.density_i / (p.sound_speed_i * p.sound_speed_i)
+                + p.density_j / (p.sound_speed_j * p.sound_speed_j));
+        let hydrostatic = -self.hydrostatic_gravity.dot(p.offset) * compressibility;
         let difference = p.density_j - p.density_i - hydrostatic;
         // (x_j − x_i)·∇_i W_ij = −x_ij·∇_i W_ij (positive for a decreasing kernel).
         let projection = -p.offset.dot(p.gradient) * p.inverse_softened_distance_squared;
@@ -380,14 +391,21 @@ impl<V: Vector> DiffusionTerm<V> for DensityDiffusion<V> {
     }
     #[inline(always)]
     fn density_flux_lanes(&self, p: &PairLanes<V>) -> F64s {
-        let hydrostatic = -VLanes::splat(self.hydrostatic_gradient).dot(p.offset);
+        let compressibility = F64s::splat(0.5)
+            * (F64s::splat(p.density_i / (p.sound_speed_i * p.sound_speed_i))
+                + p.density_j / (p.sound_speed_j * p.sound_speed_j));
+        let hydrostatic = -VLanes::splat(self.hydrostatic_gravity).dot(p.offset) * compressibility;
         let difference = p.density_j - p.density_i - hydrostatic;
         let projection = -p.offset.dot(p.gradient) * p.inverse_softened_distance_squared;
         self.coefficient * 2.0 * difference * projection
     }
     #[inline(always)]
     fn density_flux_lanes32(&self, p: &PairLanes32<V>) -> F32s {
-        let hydrostatic = -VLanes32::splat_vector(self.hydrostatic_gradient).dot(p.offset);
+        let compressibility = F32s::splat(0.5)
+            * (F32s::splat(p.density_i / (p.sound_speed_i * p.sound_speed_i))
+                + p.density_j / (p.sound_speed_j * p.sound_speed_j));
+        let hydrostatic =
+            -VLanes32::splat_vector(self.hydrostatic_gravity).dot(p.offset) * compressibility;
         let difference = p.density_difference - hydrostatic;
         let projection = -p.offset.dot(p.gradient) * p.inverse_softened_distance_squared;
         (2.0 * self.coefficient as f32) * difference * projection

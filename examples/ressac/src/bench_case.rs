@@ -114,10 +114,8 @@ pub fn hard_coded_pass<V: Vector>(
         wall_friction: WallFriction::new(spec.viscosity, spec.kinematic_viscosity),
         diffusion: DensityDiffusion {
             coefficient: 0.1 * spec.smoothing_length * spec.reference_sound_speed,
-            // Fourtakas et al. (2019): ρ0 g / c0², the hydrostatic density gradient.
-            hydrostatic_gradient: V::from_slice(&spec.gravity)
-                * (spec.reference_density
-                    / (spec.reference_sound_speed * spec.reference_sound_speed)),
+            // Fourtakas et al. (2019), with the pair's own ρ/c² (`DensityDiffusion`).
+            hydrostatic_gravity: V::from_slice(&spec.gravity),
         },
         traversal: spec.traversal.resolve(V::DIM),
         description: String::new(),
