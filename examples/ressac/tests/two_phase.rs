@@ -665,18 +665,63 @@ fn two_phase_dam_break_in_3d_follows_the_2d_one() {
 /// 18 s of one core.
 #[test]
 fn air_over_water_stays_at_rest_in_3d() {
+    check_air_over_water_at_rest_in_3d(
+        &[],
+        RestIn3d {
+            end_time: 0.3,
+            sample_interval: 0.05,
+            water_speed: 0.04,
+            air_speed: None,
+            water_pressure: 0.05,
+        },
+    );
+}
+
+/// The same tank with the two-phase set's h = 2 dx, relaxed for 0.6 s before t = 0
+/// (`run.relaxation_time`), checked every 0.01 s to 0.5 s against the rest targets of the
+/// 2D test (1 % of √(g d) in both phases). Measured to 1 s: the largest water speed 0.96 % of
+/// √(g d) (at 0.25 s; 0.83 % over 0.6–1 s), the air's 0.64 % (at 0.4 s); unrelaxed at
+/// h = 2 dx the start-up reaches 8.2 % (water) and 39 % (air) at 0.02 s, and relaxed at
+/// h = 1.6 dx the air keeps 20–26 % (its first layer rearranges, as in 2D). 35 s of two
+/// cores.
+#[test]
+fn relaxed_air_over_water_stays_at_rest_in_3d_at_h_2dx() {
+    check_air_over_water_at_rest_in_3d(
+        &["run.relaxation_time=0.6", "resolution.smoothing_ratio=2.0"],
+        RestIn3d {
+            end_time: 0.5,
+            sample_interval: 0.01,
+            water_speed: 0.01,
+            air_speed: Some(0.01),
+            water_pressure: 0.05,
+        },
+    );
+}
+
+/// What the 3D rest test runs and checks: bounds are fractions of √(g d) (speeds) and of
+/// ρ g d (the water's pressure against hydrostatic at the end).
+struct RestIn3d {
+    end_time: f64,
+    sample_interval: f64,
+    water_speed: f64,
+    air_speed: Option<f64>,
+    water_pressure: f64,
+}
+
+fn check_air_over_water_at_rest_in_3d(overrides: &[&str], bounds: RestIn3d) {
     link_plugins();
     let (side, height, depth, dx) = (0.05, 0.1, 0.05, 0.01);
-    let text = air_over_water_in(&[side, side, height], depth, dx, 0.3);
-    let scene = Scene::from_toml(&text, &[]).expect("valid scene");
+    let text = air_over_water_in(&[side, side, height], depth, dx, bounds.end_time);
+    let overrides: Vec<String> = overrides.iter().map(|o| o.to_string()).collect();
+    let scene = Scene::from_toml(&text, &overrides).expect("valid scene");
     let mut sim = scene.build_3d().expect("simulation");
     let p = &sim.system.particles;
     assert_eq!(p.air_count(), 125, "the air fills the tank above the water");
     let (water_mass, air_mass) = phase_masses(&sim);
     let reference_speed = (G * depth).sqrt();
     let mut t = 0.0;
-    while t < 0.3 - 1e-9 {
-        t += 0.05;
+    while t < bounds.end_time - 1e-9 {
+        t += bounds.sample_interval;
         run_to(&mut sim, t);
         let p = &sim.system.particles;
         let fastest = |air: bool| {
@@ -693,10 +738,17 @@ fn air_over_water_stays_at_rest_in_3d() {
             );
         }
         assert!(
-            fastest(false) < 0.04 * reference_speed,
+            fastest(false) < bounds.water_speed * reference_speed,
             "t = {t:.2} s: largest water speed {} m/s",
             fastest(false)
         );
+        if let Some(bound) = bounds.air_speed {
+            assert!(
+                fastest(true) < bound * reference_speed,
+                "t = {t:.2} s: largest air speed {} m/s",
+                fastest(true)
+            );
+        }
         for i in 0..p.fluid_count {
             let x = p.position[i];
             let inside = (0..3).all(|a| x[a] >= 0.0 && x[a] <= [side, side, height][a]);
@@ -732,9 +784,13 @@ fn air_over_water_stays_at_rest_in_3d() {
             && (lowest_air - (depth + 0.5 * dx)).abs() < 0.5 * dx,
         "the interface stays at {depth} m: top water {top_water} m, lowest air {lowest_air} m"
     );
+    if std::env::var("TWO_PHASE_DEBUG").is_ok() {
+        eprintln!("water pressure within {worst:.4} of ρ g d; top water {top_water}, lowest air {lowest_air}");
+    }
     assert!(
-        worst < 0.05,
-        "water pressure within 5 % of ρ g d of hydrostatic: {worst}"
+        worst < bounds.water_pressure,
+        "water pressure within {} of ρ g d of hydrostatic: {worst}",
+        bounds.water_pressure
     );
     let (water_now, air_now) = phase_masses(&sim);
     assert!(
