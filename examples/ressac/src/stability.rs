@@ -841,6 +841,18 @@ fn still_water_cases(quick: bool) -> Vec<StabilityCase> {
     list
 }
 
+/// In quick mode, a stiff-EOS dam break stops at 0.3 s, when its front reaches the far wall.
+fn stop_at_the_far_wall_when_quick(overrides: &mut [&str], quick: bool) {
+    if quick {
+        for o in overrides
+            .iter_mut()
+            .filter(|o| o.starts_with("run.end_time="))
+        {
+            *o = "run.end_time=0.3";
+        }
+    }
+}
+
 /// The scene's artificial viscosity α at c0 = 10 √(g 2a) (`dam_break.toml`).
 const DAM_BREAK_ALPHA: f64 = 0.1;
 
@@ -861,14 +873,7 @@ fn stiff_eos_cases(quick: bool) -> Vec<StabilityCase> {
             DAM_BREAK_ALPHA * 10.0 / f64::from(factor)
         );
         let mut overrides = dam_break_a20(&[&factor_override, &alpha_override]);
-        if quick {
-            for o in overrides
-                .iter_mut()
-                .filter(|o| o.starts_with("run.end_time="))
-            {
-                *o = "run.end_time=0.3";
-            }
-        }
+        stop_at_the_far_wall_when_quick(&mut overrides, quick);
         let mut checks = vec![Check::NoLeakage, Check::QuietDensity];
         if factor != 10 {
             checks.push(Check::SameFront {
@@ -890,9 +895,7 @@ fn stiff_eos_cases(quick: bool) -> Vec<StabilityCase> {
         ));
     }
     let mut fixed_alpha = dam_break_a20(&["physics.sound_speed_factor=40"]);
-    if quick {
-        fixed_alpha[1] = "run.end_time=0.3";
-    }
+    stop_at_the_far_wall_when_quick(&mut fixed_alpha, quick);
     list.push(case(
         "stiff_eos_c0_40_fixed_alpha",
         "c0 = 40 sqrt(g 2a) at the scene's α = 0.1: bounded (its front lags, four times as viscous)",
