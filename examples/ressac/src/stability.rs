@@ -854,7 +854,7 @@ fn stop_at_the_far_wall_when_quick(overrides: &mut [&str], quick: bool) {
 }
 
 /// The scene's artificial viscosity α at c0 = 10 √(g 2a) (`dam_break.toml`).
-const DAM_BREAK_ALPHA: f64 = 0.1;
+pub const DAM_BREAK_ALPHA: f64 = 0.1;
 
 /// The dam break with stiffer and softer equations of state; in quick mode the stiff runs
 /// stop at 0.3 s, when the front reaches the far wall (the front comparison ends there).

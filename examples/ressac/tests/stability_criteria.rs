@@ -6,9 +6,12 @@
 mod common;
 
 use common::*;
+use ressac_core::pair_terms::ViscosityChoice;
+use ressac_core::Scene;
+use ressac_examples::link_plugins;
 use ressac_examples::stability::{
-    stability, still_water_checks, CaseRun, Check, Criterion, Ending, STILL_WATER_DEPTH,
-    STILL_WATER_SETTLING,
+    stability, still_water_checks, CaseRun, Check, Criterion, Ending, DAM_BREAK_A, DAM_BREAK_ALPHA,
+    STILL_WATER_DEPTH, STILL_WATER_SETTLING,
 };
 use serde_json::{json, Value};
 use std::path::Path;
@@ -383,4 +386,26 @@ fn the_command_exits_non_zero_when_a_case_fails_its_criterion() {
         stderr.contains("1 of 1 cases failed their criterion: no_stabilisation_plus_shifting"),
         "{stderr}"
     );
+}
+
+/// The suite's constants for its scenes (the still water's depth, the dam break's column and
+/// the artificial viscosity from which the stiff cases scale α) are the scene files'.
+#[test]
+fn the_suites_scene_constants_are_the_scene_files() {
+    link_plugins();
+    let scene = |text: &str| Scene::from_toml(text, &[]).expect("the scene file parses");
+    let sloshing = scene(include_str!("../../scenes/sloshing.toml"));
+    assert_eq!(
+        sloshing.fluid[0].max[1] - sloshing.fluid[0].min[1],
+        STILL_WATER_DEPTH
+    );
+    let dam_break = scene(include_str!("../../scenes/dam_break.toml"));
+    assert_eq!(
+        dam_break.fluid[0].max[0] - dam_break.fluid[0].min[0],
+        DAM_BREAK_A
+    );
+    match dam_break.viscosity {
+        ViscosityChoice::Artificial { alpha, .. } => assert_eq!(alpha, DAM_BREAK_ALPHA),
+        other => panic!("dam_break.toml's viscosity is {other:?}, not artificial"),
+    }
 }
