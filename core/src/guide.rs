@@ -498,6 +498,6 @@
 //! [`SceneError`]: crate::SceneError
 //! [`Scene::from_document`]: crate::scene::Scene::from_document
 //! [`Simulation::advance`]: crate::simulation::Simulation::advance
-//! //! [`radial_integral`]: crate::testing::radial_integral
+//! [`radial_integral`]: crate::testing::radial_integral
 //! [`lattice_moments`]: crate::testing::lattice_moments
 //! [`gradient_consistency`]: crate::testing::gradient_consistency

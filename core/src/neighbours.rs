@@ -495,7 +495,7 @@ impl CellGrid {
     /// rows; in 3D also the `(2 reach + 1)²` cells of each of the next `reach` planes)
     /// meets every pair of the stencil exactly once.
     ///
-    /// The blocks ([`BLOCK_REACHES`] × reach cells along x, and along y in 3D, `reach`
+    /// The blocks (`BLOCK_REACHES`, 2, times `reach` cells along x, and along y in 3D, `reach`
     /// cells along the last axis) are returned by colour: 4 colours in 2D, 8 in 3D (the
     /// parity of the block index on each axis). A block's sweep writes only to the
     /// particles of its cells and of the cells ahead of them: x from `lo − reach` to

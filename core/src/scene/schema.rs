@@ -143,7 +143,8 @@ pub struct RunControl {
     /// ([`crate::simulation::Simulation::relax`]); then they are set to zero and the run
     /// starts at t = 0 from the relaxed positions and densities. For states at rest (a tank
     /// of still water or of air over water): the initial lattice's pressure waves are
-    /// otherwise the largest speeds of such a run. Refused with a tank motion.
+    /// otherwise the largest speeds of such a run. Refused with a tank motion that moves
+    /// ([`crate::motion::Motion::is_at_rest`]).
     #[serde(default)]
     pub relaxation_time: f64,
 }

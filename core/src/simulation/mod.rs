@@ -273,7 +273,7 @@ impl<V: Vector> Simulation<V> {
     /// walls and interfaces): undamped, that imbalance sends pressure waves through the
     /// tank at the start (in air over water at rest, 3.5 % of √(g d) in the first 0.04 s,
     /// docs/two-phase.md). The damped run lets positions and densities settle into that
-    /// balance instead. The walls must be at rest (the scene checks refuse a motion).
+    /// balance instead. The walls must be at rest (the scene checks refuse a moving tank).
     pub fn relax(&mut self, duration: f64) -> Result<(), RunError> {
         let damping_time = duration / 8.0;
         let nf = self.system.particles.fluid_count;

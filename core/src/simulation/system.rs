@@ -168,7 +168,7 @@ impl<V: Vector> SphSystem<V> {
     }
 
     /// Sorts fluid particles (and moving boundary particles) by cell; `moved(first, order)`
-    /// is told of each reordering (see [`Integrator::reorder`]).
+    /// is told of each reordering (see [`Integrator::reorder`](crate::integrator::Integrator::reorder)).
     pub fn sort(
         &mut self,
         include_boundary: bool,
