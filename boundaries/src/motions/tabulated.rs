@@ -119,7 +119,7 @@ ressac_core::plugin_example!("Tabulated", "file = \"motion.csv\"");
 #[typetag::serde(name = "Tabulated")]
 impl Motion for Tabulated {
     fn is_at_rest(&self) -> bool {
-        self.values.iter().all(|v| *v == self.values[0])
+        self.values.windows(2).all(|pair| pair[0] == pair[1])
     }
     fn displacement(&self, t: f64) -> [f64; 3] {
         self.interpolate(t, |k| self.values[k])

@@ -437,6 +437,21 @@ fn a_relaxation_is_accepted_in_a_tank_whose_motion_keeps_it_at_rest() {
     };
     let message = error.to_string();
     assert!(message.contains("run.relaxation_time"), "{message}");
+    // A tabulated displacement is at rest when every row holds the same value.
+    let dir = temp_dir("still_table");
+    let table = dir.join("motion.csv");
+    for (rows, at_rest) in [
+        ("t,x\n0,0.01\n0.5,0.01\n1.0,0.01\n", true),
+        ("t,x\n0,0\n0.5,0.001\n1.0,0.002\n", false),
+    ] {
+        std::fs::write(&table, rows).unwrap();
+        let motion = format!(
+            "\n[tank.motion]\ntype = \"Tabulated\"\nfile = {:?}\n",
+            table.display().to_string()
+        );
+        let scene = Scene::from_toml(&(base.clone() + &motion), &with_motion("[]")[..1]);
+        assert_eq!(scene.is_ok(), at_rest, "{rows}: {:?}", scene.err());
+    }
 }
 
 #[test]
