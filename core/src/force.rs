@@ -461,14 +461,14 @@ impl ForceSpec {
         );
         let wall_friction = WallFriction::new(self.viscosity, self.kinematic_viscosity);
         let traversal = self.traversal.resolve(V::DIM);
-        let water = (self.reference_density, self.reference_sound_speed);
+        let water_sound_speed = self.reference_sound_speed;
         macro_rules! pass {
             ($diffusion:expr) => {{
                 let pass = FusedPass {
                     kernel,
                     viscosity,
                     wall_friction,
-                    diffusion: $diffusion(water),
+                    diffusion: $diffusion(water_sound_speed),
                     traversal,
                     description,
                 };
@@ -480,7 +480,7 @@ impl ForceSpec {
                     }
                     (Some(air), _) => Box::new(crate::two_phase::TwoPhasePass::new(
                         pass,
-                        $diffusion((air.air_density, air.air_sound_speed)),
+                        $diffusion(air.air_sound_speed),
                         air,
                     )),
                 }
@@ -489,10 +489,10 @@ impl ForceSpec {
         match self.diffusion {
             DiffusionChoice::None => pass!(|_| NoDiffusion),
             DiffusionChoice::MolteniColagrossi { delta } => {
-                pass!(|(_, c0)| self.density_diffusion::<V>(delta, false, c0))
+                pass!(|c0| self.density_diffusion::<V>(delta, false, c0))
             }
             DiffusionChoice::Fourtakas { delta } => {
-                pass!(|(_, c0)| self.density_diffusion::<V>(delta, true, c0))
+                pass!(|c0| self.density_diffusion::<V>(delta, true, c0))
             }
         }
     }

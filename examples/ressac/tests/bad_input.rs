@@ -412,9 +412,10 @@ fn every_malformed_scene_gets_a_one_line_error_naming_the_field() {
 fn a_relaxation_is_accepted_in_a_tank_whose_motion_keeps_it_at_rest() {
     link_plugins();
     let base = still_water_2d(0.008, 1.0, "DynamicBoundary");
+    let relaxation = "run.relaxation_time=0.1".to_string();
     let with_motion = |terms: &str| {
         vec![
-            "run.relaxation_time=0.1".to_string(),
+            relaxation.clone(),
             format!("tank.motion={{type=\"SumOfSines\", end=1.0, terms={terms}}}"),
         ]
     };
@@ -449,7 +450,7 @@ fn a_relaxation_is_accepted_in_a_tank_whose_motion_keeps_it_at_rest() {
             "\n[tank.motion]\ntype = \"Tabulated\"\nfile = {:?}\n",
             table.display().to_string()
         );
-        let scene = Scene::from_toml(&(base.clone() + &motion), &with_motion("[]")[..1]);
+        let scene = Scene::from_toml(&(base.clone() + &motion), std::slice::from_ref(&relaxation));
         assert_eq!(scene.is_ok(), at_rest, "{rows}: {:?}", scene.err());
     }
 }
